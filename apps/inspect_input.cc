@@ -1,0 +1,133 @@
+#include "apps/inspect_input.h"
+
+#include "frontend/io/input_error.h"
+#include "frontend/io/recorded_run.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace stripeslam {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Format(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+double SpanSeconds(const std::vector<int64_t>& t) {
+  return t.size() < 2 ? 0.0 : (t.back() - t.front()) * 1e-9;
+}
+
+void AddSeries(const std::string& name,
+               const TimeSeries& series,
+               InspectSummary* summary) {
+  const double span = SpanSeconds(series.timestamps_ns);
+  summary->facts.push_back(
+      {name,
+       std::to_string(series.size()) + " samples, " +
+           Format("%.1f Hz", span > 0 ? (series.size() - 1) / span : 0)});
+}
+
+void InspectRun(const std::string& path, InspectSummary* summary) {
+  summary->kind = "recorded-run";
+  const RecordedRun run = ReadRecordedRun(path, /*read_groundtruth=*/true);
+  const double span = SpanSeconds([&] {
+    std::vector<int64_t> t;
+    for (const auto& f : run.frames) t.push_back(f.timestamp_ns);
+    return t;
+  }());
+  summary->facts.push_back({"name", run.config.name});
+  summary->facts.push_back({"robot", run.config.robot});
+  summary->facts.push_back({"frames", std::to_string(run.frames.size())});
+  summary->facts.push_back({"time span", Format("%.2f s", span)});
+  summary->facts.push_back(
+      {"frames per second",
+       Format("%.2f", span > 0 ? (run.frames.size() - 1) / span : 0)});
+  summary->facts.push_back({"camera",
+                            std::to_string(run.camera.camera.width) + "x" +
+                                std::to_string(run.camera.camera.height)});
+  std::string joints;
+  for (const auto& name : run.config.chain.joint_names()) {
+    joints += (joints.empty() ? "" : ", ") + name;
+  }
+  summary->facts.push_back({"joints", joints});
+  AddSeries("joints0", run.joints, summary);
+  if (run.ground) AddSeries("ground0", *run.ground, summary);
+  if (run.commands) AddSeries("cmd0", *run.commands, summary);
+  if (run.odometry) AddSeries("odom0", *run.odometry, summary);
+  if (run.groundtruth) AddSeries("groundtruth", *run.groundtruth, summary);
+  if (!run.walls.empty()) {
+    summary->facts.push_back({"walls", std::to_string(run.walls.size())});
+  }
+  size_t missing = 0;
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    if (!fs::exists(run.ImagePath(i))) {
+      if (++missing <= 5) {
+        summary->problems.push_back("missing image " + run.ImagePath(i));
+      }
+    }
+  }
+  if (missing > 5) {
+    summary->problems.push_back(std::to_string(missing) +
+                                " images missing in all");
+  }
+  if (run.joints.timestamps_ns.front() > run.frames.front().timestamp_ns ||
+      run.joints.timestamps_ns.back() < run.frames.back().timestamp_ns) {
+    summary->problems.push_back(
+        "joints0 does not cover every frame: joint values are held at the "
+        "ends");
+  }
+}
+
+}  // namespace
+
+std::string InspectSummary::ToText() const {
+  std::ostringstream out;
+  out << input << ": " << kind << "\n";
+  for (const auto& [name, value] : facts) {
+    out << "  " << name << ": " << value << "\n";
+  }
+  if (problems.empty()) {
+    out << "  problems: none\n";
+  } else {
+    out << "  problems:\n";
+    for (const auto& p : problems) out << "    - " << p << "\n";
+  }
+  return out.str();
+}
+
+std::string InspectSummary::ToJson() const {
+  nlohmann::json json;
+  json["input"] = input;
+  json["kind"] = kind;
+  for (const auto& [name, value] : facts) json["facts"][name] = value;
+  json["problems"] = problems;
+  json["fatal"] = fatal;
+  return json.dump(2) + "\n";
+}
+
+InspectSummary InspectInput(const std::string& path) {
+  InspectSummary summary;
+  summary.input = path;
+  try {
+    if (fs::is_directory(path)) {
+      InspectRun(path, &summary);
+    } else if (!fs::exists(path)) {
+      throw InputError(path, 0, "no such file or folder");
+    } else {
+      throw InputError(path, 0, "unrecognized input type");
+    }
+  } catch (const InputError& e) {
+    summary.problems.push_back(e.what());
+    summary.fatal = true;
+  }
+  return summary;
+}
+
+}  // namespace stripeslam

@@ -1,0 +1,16 @@
+# stripeslam_frontend: geometry core, input readers, stripe detection, range
+# models and odometry: everything that turns raw input into measurements.
+add_library(stripeslam_frontend STATIC
+  geometry/kinematic_chain.cc
+  geometry/laser_plane.cc
+  geometry/pinhole_camera.cc
+  io/atomic_file.cc
+  io/csv_reader.cc
+  io/recorded_run.cc
+  io/time_series.cc
+  util/progress.cc
+)
+target_link_libraries(stripeslam_frontend PUBLIC
+  Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp ZLIB::ZLIB BZip2::BZip2
+  nlohmann_json::nlohmann_json)
+target_include_directories(stripeslam_frontend PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,7 @@
+stripeslam_add_test(NAME geometry_test
+  SRCS geometry/se2_test.cc geometry/kinematic_chain_test.cc
+       geometry/pinhole_camera_test.cc geometry/laser_plane_test.cc
+  LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME recorded_run_test
+  SRCS io/recorded_run_test.cc io/csv_reader_test.cc ../support/sample_run.cc
+  LINK_LIBS stripeslam_frontend)
