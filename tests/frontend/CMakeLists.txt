@@ -5,3 +5,6 @@ stripeslam_add_test(NAME geometry_test
 stripeslam_add_test(NAME recorded_run_test
   SRCS io/recorded_run_test.cc io/csv_reader_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME carmen_log_test
+  SRCS io/carmen_log_test.cc
+  LINK_LIBS stripeslam_frontend)
