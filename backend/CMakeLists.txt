@@ -2,5 +2,13 @@
 # matching and loop closure, and the occupancy maps built from the result.
 add_library(stripeslam_backend STATIC
   solver/solver_choice.cc
+  map/occupancy_grid.cc
+  output/graph_text.cc
+  output/map_files.cc
+  output/output_writer.cc
+  output/point_cloud_file.cc
+  output/saved_result.cc
+  output/text_format.cc
+  output/trajectory_files.cc
 )
 target_link_libraries(stripeslam_backend PUBLIC stripeslam_frontend)

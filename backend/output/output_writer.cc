@@ -1,0 +1,184 @@
+#include "backend/output/output_writer.h"
+
+#include "backend/output/graph_text.h"
+#include "backend/output/map_files.h"
+#include "backend/output/point_cloud_file.h"
+#include "backend/output/saved_result.h"
+#include "backend/output/trajectory_files.h"
+#include "frontend/io/atomic_file.h"
+
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace stripeslam {
+namespace {
+
+const std::set<std::string>& KnownFormats() {
+  static const std::set<std::string> formats = {
+      "pgm", "png", "csv", "tum", "g2o", "ply", "calibration", "report"};
+  return formats;
+}
+
+// The requested formats; "all" expands to every one.
+std::set<std::string> ParseFormats(const std::string& list) {
+  std::set<std::string> formats;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const size_t first = item.find_first_not_of(" \t");
+    const size_t last = item.find_last_not_of(" \t");
+    if (first == std::string::npos) continue;
+    item = item.substr(first, last - first + 1);
+    if (item == "all") {
+      formats.insert(KnownFormats().begin(), KnownFormats().end());
+    } else if (KnownFormats().count(item)) {
+      formats.insert(item);
+    } else {
+      std::string known = "all";
+      for (const std::string& name : KnownFormats()) known += ", " + name;
+      throw std::invalid_argument("unknown output format '" + item +
+                                  "' (known: " + known + ")");
+    }
+  }
+  if (formats.empty()) {
+    throw std::invalid_argument("no output format given (try \"all\")");
+  }
+  return formats;
+}
+
+bool IsAll(const std::string& list) {
+  return list.find("all") != std::string::npos;
+}
+
+}  // namespace
+
+void OutputOptions::Check() const {
+  ParseFormats(formats);
+  if (!(resolution_meters >= 0.01 && resolution_meters <= 1.0)) {
+    throw std::invalid_argument("map resolution must be in [0.01, 1] m, got " +
+                                std::to_string(resolution_meters));
+  }
+  if (!(max_range_meters > 0)) {
+    throw std::invalid_argument("max range must be > 0 m");
+  }
+  OccupancyGridOptions checked = grid;
+  checked.resolution_meters = resolution_meters;
+  checked.max_range_meters = max_range_meters;
+  checked.Check();
+}
+
+OccupancyGrid BuildOccupancyGrid(const SmoothingResult& result,
+                                 const OutputOptions& options) {
+  OccupancyGridOptions grid_options = options.grid;
+  grid_options.resolution_meters = options.resolution_meters;
+  grid_options.max_range_meters = options.max_range_meters;
+  OccupancyGrid grid(grid_options);
+  grid.InsertScans(result.scans);
+  return grid;
+}
+
+void WriteSmoothingOutputs(const SmoothingResult& result,
+                           const std::string& out_dir,
+                           const OutputOptions& options,
+                           OutputSummary* summary) {
+  options.Check();
+  const std::set<std::string> formats = ParseFormats(options.formats);
+  OutputSummary local_summary;
+  OutputSummary& done = summary ? *summary : local_summary;
+  done = OutputSummary();
+  MakeDirectories(out_dir);
+  auto path = [&](const char* name) {
+    return (std::filesystem::path(out_dir) / name).string();
+  };
+  auto write = [&](const char* name, const std::string& contents) {
+    WriteFileAtomically(path(name), contents);
+    done.files.push_back(path(name));
+  };
+
+  nlohmann::json report =
+      result.report.is_object() ? result.report : nlohmann::json::object();
+  if (formats.count("pgm") || formats.count("png")) {
+    const auto start = std::chrono::steady_clock::now();
+    const OccupancyGrid grid = BuildOccupancyGrid(result, options);
+    done.map_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    const MapCrop crop = CropToKnown(grid, /*border_cells=*/5);
+    done.map_width_cells = crop.geometry.width_cells();
+    done.map_height_cells = crop.geometry.height_cells();
+    const RosMapThresholds thresholds;
+    if (formats.count("pgm")) {
+      write("map.pgm", FormatPgm(grid, crop, thresholds));
+      write("map.yaml", FormatMapYaml(crop, "map.pgm", thresholds));
+    }
+    if (formats.count("png")) {
+      write("map.png",
+            RenderMapPng(grid,
+                         crop,
+                         result.trajectory,
+                         result.initial_trajectory,
+                         options.png_min_size_pixels));
+    }
+    int64_t occupied = 0, free = 0, known = 0;
+    for (int j = 0; j < crop.geometry.height_cells(); ++j) {
+      for (int i = 0; i < crop.geometry.width_cells(); ++i) {
+        const Eigen::Vector2i cell =
+            crop.first_cell_in_grid + Eigen::Vector2i(i, j);
+        known += grid.IsKnown(cell);
+        const CellState state =
+            grid.Classify(cell, thresholds.occupied, thresholds.free);
+        occupied += state == CellState::kOccupied;
+        free += state == CellState::kFree;
+      }
+    }
+    report["map"] = {{"resolution_meters", options.resolution_meters},
+                     {"width_cells", crop.geometry.width_cells()},
+                     {"height_cells", crop.geometry.height_cells()},
+                     {"origin",
+                      {crop.geometry.origin_in_world().x(),
+                       crop.geometry.origin_in_world().y(),
+                       0.0}},
+                     {"observed_cells", known},
+                     {"occupied_cells", occupied},
+                     {"free_cells", free},
+                     {"scans", result.scans.size()},
+                     {"cells_visited", grid.cells_visited()},
+                     {"skipped_points", grid.skipped_points()},
+                     {"seconds", done.map_seconds}};
+  }
+  if (formats.count("csv")) {
+    write("trajectory.csv", FormatTrajectoryCsv(result.trajectory));
+  }
+  if (formats.count("tum")) {
+    write("trajectory.tum", FormatTrajectoryTum(result.trajectory));
+  }
+  if (formats.count("g2o")) write("graph.g2o", FormatG2o(result.graph));
+  if (formats.count("ply")) {
+    bool any_points = false;
+    for (const MapScan& scan : result.scans) {
+      any_points = any_points || !scan.points_in_base.empty();
+    }
+    // "all" skips an empty cloud (2D lasers); asking for ply writes it.
+    if (any_points || !IsAll(options.formats)) {
+      write("points.ply", FormatPointCloudPly(result.scans));
+    }
+  }
+  if (formats.count("calibration") && result.calibration_yaml) {
+    write("calibration.yaml", *result.calibration_yaml);
+  }
+  if (formats.count("report")) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const std::string& file : done.files) {
+      files.push_back(std::filesystem::path(file).filename().string());
+    }
+    files.push_back("report.json");
+    report["outputs"] = files;
+    write("report.json", report.dump(2) + "\n");
+  }
+  if (options.write_saved_state) WriteSavedResult(result, out_dir);
+}
+
+}  // namespace stripeslam
