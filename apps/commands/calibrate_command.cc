@@ -1,0 +1,187 @@
+// stripeslam calibrate camera|laser|table|motion: measure the calibration
+// files that `frontend` and `smooth` read (docs/calibration.md).
+#include "apps/command_registry.h"
+#include "calibration/board_target.h"
+#include "calibration/camera_calibration.h"
+#include "calibration/disparity_table.h"
+#include "calibration/disparity_table_fit.h"
+#include "calibration/image_folder.h"
+#include "calibration/motion_calibration.h"
+#include "calibration/sensor_yaml.h"
+#include "frontend/io/atomic_file.h"
+#include "frontend/io/input_error.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace stripeslam {
+namespace {
+
+void WriteOutput(const std::string& path, const std::string& text) {
+  const std::filesystem::path parent =
+      std::filesystem::path(path).parent_path();
+  if (!parent.empty()) MakeDirectories(parent.string());
+  WriteFileAtomically(path, text);
+}
+
+void Say(const std::string& text) {
+  if (!Globals().quiet) std::printf("%s", text.c_str());
+}
+
+struct BoardArgs {
+  std::string images;
+  std::string board = "9x6";
+  double square = 0.025;
+  std::string pattern = "chessboard";
+};
+
+void AddBoardOptions(CLI::App* cmd, BoardArgs* args) {
+  cmd->add_option("--images", args->images, "Folder of board images")
+      ->required();
+  cmd->add_option("--board", args->board, "Inner corners, COLSxROWS")
+      ->capture_default_str();
+  cmd->add_option("--square", args->square, "Square size [m]")
+      ->capture_default_str();
+  cmd->add_option("--pattern",
+                  args->pattern,
+                  "chessboard, circles or acircles (asymmetric circles)")
+      ->capture_default_str();
+}
+
+struct CameraArgs {
+  BoardArgs board;
+  std::string out = "cam0.yaml";
+  bool fit_k3 = false;
+  double rate_hz = 15;
+};
+
+struct MotionArgs {
+  std::string csv;
+  std::string out = "motion.yaml";
+  double commanded_speed = 0.1;
+  double seconds_per_metre = 7.82;
+  std::vector<int> straight_sets;
+};
+
+struct TableArgs {
+  std::string csv;
+  std::string out = "table.yaml";
+};
+
+int RunCamera(const CameraArgs& args) {
+  CameraCalibrationOptions options;
+  options.board =
+      ParseBoardTarget(args.board.board, args.board.square, args.board.pattern);
+  options.fit_k3 = args.fit_k3;
+  const CameraCalibration calibration = CalibrateCameraFromImages(
+      ListImages(args.board.images), options, args.board.images);
+  char comment[256];
+  std::snprintf(
+      comment,
+      sizeof(comment),
+      "Calibrated by `stripeslam calibrate camera` from %s:\n"
+      "reprojection RMS %.3f px over %d views.",
+      args.board.images.c_str(),
+      calibration.rms_px,
+      static_cast<int>(calibration.views.size()) - calibration.rejected_views);
+  WriteOutput(
+      args.out,
+      FormatCameraSensorYaml(calibration.camera, args.rate_hz, comment));
+  Say(FormatCameraReport(calibration));
+  Say("wrote " + args.out + "\n");
+  return kExitOk;
+}
+
+int RunMotion(const MotionArgs& args) {
+  const std::vector<MotionTrial> trials = ReadMotionTrials(args.csv);
+  MotionFitOptions options;
+  options.commanded_speed_m_s = args.commanded_speed;
+  options.seconds_per_metre = args.seconds_per_metre;
+  options.straight_sets = args.straight_sets;
+  const MotionFit fit = FitMotionModel(trials, options, args.csv);
+  WriteOutput(args.out, FormatMotionYaml(fit, args.csv));
+  Say(FormatMotionReport(fit));
+  Say("wrote " + args.out + "\n");
+  return kExitOk;
+}
+
+int RunTable(const TableArgs& args) {
+  const auto data = ReadDisparityCsv(args.csv);
+  const DisparityFit fit = FitDisparityCurve(data, args.csv);
+  WriteOutput(args.out, FormatDisparityTable(fit.curve, args.csv));
+  Say(FormatDisparityReport(fit));
+  Say("wrote " + args.out + "\n");
+  return kExitOk;
+}
+
+CommandRunner AddCalibrate(CLI::App* parent) {
+  auto* sub = parent->add_subcommand(
+      "calibrate",
+      "Measure calibration files: camera intrinsics, the laser plane, the "
+      "disparity curve, the walk motion model (docs/calibration.md).");
+  sub->require_subcommand(1);
+
+  auto camera = std::make_shared<CameraArgs>();
+  auto* camera_cmd = sub->add_subcommand(
+      "camera",
+      "Camera intrinsics (pinhole, radtan) from board images.\n"
+      "Example: stripeslam calibrate camera --images captures/cam --board 9x6 "
+      "--square 0.025 --out cam0.yaml");
+  AddBoardOptions(camera_cmd, &camera->board);
+  camera_cmd->add_option("--out", camera->out, "Output cam0/sensor.yaml")
+      ->capture_default_str();
+  camera_cmd->add_flag("--k3", camera->fit_k3, "Also fit the k3 radial term");
+  camera_cmd
+      ->add_option("--rate-hz", camera->rate_hz, "Frame rate to write [Hz]")
+      ->capture_default_str();
+
+  auto motion = std::make_shared<MotionArgs>();
+  auto* motion_cmd = sub->add_subcommand(
+      "motion",
+      "Fit the walk motion model to trial end points.\n"
+      "Example: stripeslam calibrate motion --csv "
+      "../shared/data/thesis/motion_trials_summary.csv --out motion.yaml");
+  motion_cmd->add_option("--csv", motion->csv, "Trials CSV")->required();
+  motion_cmd->add_option("--out", motion->out, "Output motion.yaml")
+      ->capture_default_str();
+  motion_cmd
+      ->add_option("--commanded-speed",
+                   motion->commanded_speed,
+                   "Commanded walk speed of the trials [m/s]")
+      ->capture_default_str();
+  motion_cmd
+      ->add_option("--seconds-per-metre",
+                   motion->seconds_per_metre,
+                   "Measured walk time per metre at that command [s]")
+      ->capture_default_str();
+  motion_cmd->add_option("--straight-sets",
+                         motion->straight_sets,
+                         "Trial sets walked straight (default: the first set "
+                         "of each series)");
+
+  auto table = std::make_shared<TableArgs>();
+  auto* table_cmd = sub->add_subcommand(
+      "table",
+      "Fit the stripe disparity curve to distance/pixel trials.\n"
+      "Example: stripeslam calibrate table --csv "
+      "../shared/data/thesis/stripe_disparity_table.csv --out table.yaml");
+  table_cmd->add_option("--csv", table->csv, "Disparity trials CSV")
+      ->required();
+  table_cmd->add_option("--out", table->out, "Output table.yaml")
+      ->capture_default_str();
+
+  return [=]() {
+    if (camera_cmd->parsed()) return RunCamera(*camera);
+    if (motion_cmd->parsed()) return RunMotion(*motion);
+    if (table_cmd->parsed()) return RunTable(*table);
+    return static_cast<int>(kExitUsage);
+  };
+}
+
+const CommandRegistration kRegistration("calibrate", AddCalibrate);
+
+}  // namespace
+}  // namespace stripeslam

@@ -1,0 +1,7 @@
+# Tests of calibration/: known answers on data made in the test.
+stripeslam_add_test(NAME calibration_fit_test
+  SRCS motion_calibration_test.cc disparity_table_test.cc
+  LINK_LIBS stripeslam_calibration)
+stripeslam_add_test(NAME camera_calibration_test
+  SRCS camera_calibration_test.cc synthetic_board.cc
+  LINK_LIBS stripeslam_calibration)
