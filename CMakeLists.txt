@@ -18,8 +18,6 @@ option(STRIPESLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STRIPESLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STRIPESLAM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(STRIPESLAM_WERROR "Treat warnings as errors" OFF)
-# libFuzzer targets of the input parsers (clang; preset `fuzz`).
-option(STRIPESLAM_FUZZ "Build the libFuzzer targets in tests/fuzz" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
@@ -40,14 +38,10 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(frontend)
 add_subdirectory(backend)
 add_subdirectory(calibration)
-add_subdirectory(simulation)
 # calibration/ and simulation/ join as their libraries land.
 add_subdirectory(apps)
 
 if(STRIPESLAM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(STRIPESLAM_FUZZ)
-  add_subdirectory(tests/fuzz)
 endif()

@@ -3,5 +3,4 @@
 add_subdirectory(frontend)
 add_subdirectory(backend)
 add_subdirectory(calibration)
-add_subdirectory(simulation)
 add_subdirectory(apps)
