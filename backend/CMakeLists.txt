@@ -10,5 +10,13 @@ add_library(stripeslam_backend STATIC
   output/saved_result.cc
   output/text_format.cc
   output/trajectory_files.cc
+  scan_matching/ceres_scan_matcher.cc
+  scan_matching/correlative_scan_matcher.cc
+  scan_matching/likelihood_grid.cc
+  scan_matching/scan_matcher.cc
+  laser_slam/carmen_pipeline.cc
+  laser_slam/laser_pose_graph.cc
+  laser_slam/laser_slam_options.cc
+  laser_slam/loop_closure.cc
 )
 target_link_libraries(stripeslam_backend PUBLIC stripeslam_frontend)

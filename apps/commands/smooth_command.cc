@@ -1,0 +1,121 @@
+// stripeslam smooth INPUT --out OUT: smooths a CARMEN laser log (or, once
+// the integrator wires it, a recorded-run folder) and writes every output
+// file of the output contract into OUT.
+#include "apps/command_registry.h"
+#include "backend/laser_slam/carmen_pipeline.h"
+#include "backend/laser_slam/laser_slam_options.h"
+#include "backend/output/output_writer.h"
+#include "frontend/io/carmen_log.h"
+#include "frontend/io/input_error.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace stripeslam {
+namespace {
+
+struct SmoothArgs {
+  std::string input, output, config;
+  double resolution_meters = 0.05;
+};
+
+LaserSlamOptions LoadOptions(const std::string& config_file) {
+  if (config_file.empty()) return LaserSlamOptions{};
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(config_file);
+  } catch (const YAML::Exception& error) {
+    throw InputError(config_file,
+                     error.mark.line + 1,
+                     std::string("cannot read the YAML: ") + error.msg);
+  }
+  return LoadLaserSlamOptions(node, config_file);
+}
+
+int RunSmooth(const SmoothArgs& args) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(args.input)) {
+    throw InputError(args.input, 0, "no such file or folder");
+  }
+  std::error_code error;
+  if (fs::equivalent(args.input, args.output, error) ||
+      (fs::is_directory(args.input) &&
+       fs::weakly_canonical(args.output)
+               .string()
+               .rfind(fs::weakly_canonical(args.input).string() + "/", 0) ==
+           0)) {
+    std::fprintf(stderr, "smooth: --out must not be INPUT or inside it\n");
+    return kExitUsage;
+  }
+  if (fs::is_directory(args.input)) {
+    std::fprintf(stderr, "smooth: recorded-run smoothing is not built yet\n");
+    return kExitInternal;
+  }
+  const std::string config =
+      args.config.empty() ? Globals().config_file : args.config;
+  LaserSlamOptions options = LoadOptions(config);
+  options.quiet = options.quiet || Globals().quiet;
+  options.num_threads = std::max(1, Globals().threads);
+
+  const auto start = std::chrono::steady_clock::now();
+  const CarmenLog log = ReadCarmenLog(args.input);
+  const double read_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  if (log.scans.empty()) {
+    throw InputError(
+        args.input, 0, "no laser messages (FLASER, RLASER, ROBOTLASER1)");
+  }
+  SmoothingResult result = SmoothCarmenLog(log, options);
+  result.report["timings"]["read_seconds"] = read_seconds;
+  result.report["config"] = config;
+
+  OutputOptions output_options;
+  output_options.resolution_meters = args.resolution_meters;
+  output_options.max_range_meters = options.max_usable_range_meters;
+  OutputSummary summary;
+  WriteSmoothingOutputs(result, args.output, output_options, &summary);
+  if (!Globals().quiet) {
+    const auto& constraints = result.report["constraints"];
+    std::printf("%s: %zu scans, %d keyframes, %d loop closures (%d rejected)\n",
+                args.input.c_str(),
+                result.trajectory.size(),
+                result.report["keyframes"].get<int>(),
+                constraints["loop_closure"].get<int>(),
+                constraints["rejected_loop_closure"].get<int>());
+    std::printf(
+        "wrote %zu files into %s\n", summary.files.size(), args.output.c_str());
+  }
+  return kExitOk;
+}
+
+CommandRunner AddSmooth(CLI::App* parent) {
+  auto* sub = parent->add_subcommand(
+      "smooth",
+      "Smooth a CARMEN laser log (FLASER/RLASER/ROBOTLASER1 + ODOM; plain, "
+      ".gz or .bz2) or a recorded-run folder, and write trajectory, map, "
+      "graph and report into OUT.\n"
+      "Example: stripeslam smooth ../shared/data/radish-slamevaluation/"
+      "intel.clf.bz2 --out out/intel");
+  auto args = std::make_shared<SmoothArgs>();
+  sub->add_option("INPUT", args->input, "CARMEN log or run folder")->required();
+  sub->add_option("--out", args->output, "Output folder")->required();
+  sub->add_option("--config",
+                  args->config,
+                  "YAML options (laser_slam: keys of docs/laser_slam.md)");
+  sub->add_option("--resolution",
+                  args->resolution_meters,
+                  "Occupancy grid cell size [m]")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  return [args]() { return RunSmooth(*args); };
+}
+
+const CommandRegistration kRegistration("smooth", AddSmooth);
+
+}  // namespace
+}  // namespace stripeslam
