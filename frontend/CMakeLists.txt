@@ -9,6 +9,12 @@ add_library(stripeslam_frontend STATIC
   io/csv_reader.cc
   io/recorded_run.cc
   io/time_series.cc
+  range/disparity_range_model.cc
+  range/horizon.cc
+  range/range_model.cc
+  range/triangulation_range_model.cc
+  stripe/stripe_detector.cc
+  stripe/stripe_scan.cc
   util/progress.cc
 )
 target_link_libraries(stripeslam_frontend PUBLIC

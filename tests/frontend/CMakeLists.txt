@@ -8,3 +8,10 @@ stripeslam_add_test(NAME recorded_run_test
 stripeslam_add_test(NAME carmen_log_test
   SRCS io/carmen_log_test.cc
   LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME range_model_test
+  SRCS range/stripe_geometry_test.cc range/range_model_test.cc
+       ../support/sample_run.cc
+  LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME stripe_detector_test
+  SRCS stripe/stripe_detector_test.cc stripe/synthetic_stripe.cc
+  LINK_LIBS stripeslam_frontend)

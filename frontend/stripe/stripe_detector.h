@@ -1,0 +1,117 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace stripeslam {
+
+// The laser's colour as laser0/sensor.yaml names it: red, green, blue, or a
+// hue in degrees (0 red, 120 green, 240 blue).
+struct LaserColor {
+  int bgr_channel = 2;  // 0, 1, 2 for a primary colour; -1 for a hue
+  double hue_degrees = 0;
+
+  // Throws std::invalid_argument for anything else.
+  static LaserColor Parse(const std::string& text);
+};
+
+struct StripeDetectorOptions {
+  LaserColor color;
+  // Colour dominance of a stripe over its surroundings, grey levels: weaker
+  // peaks are noise or texture.
+  double min_contrast = 10.0;
+  // Widest stripe (full width at half maximum) at reference_height_px
+  // rows; wider profiles are blobs or blur smears. Scaled with the height.
+  double max_width_px = 5.0;
+  // Narrowest: a single hot pixel has a width of 1 (speckle).
+  double min_width_px = 1.1;
+  double reference_height_px = 160.0;
+  // Continuity: neighbouring columns of one stripe differ by at most this
+  // many rows (at reference_height_px), and a run of linked columns shorter
+  // than min_segment_columns is speckle.
+  double max_row_step_px = 2.0;
+  int min_segment_columns = 4;
+  int max_candidates_per_column = 4;
+};
+
+// The stripe in one image column: (u, v) in pixels (u = column), quality in
+// (0, 1] from the contrast and the profile's width.
+struct StripeDetection {
+  int column = 0;
+  double u = 0, v = 0;
+  double quality = 0;
+};
+
+// A peak that was not taken, kept for overlays and diagnostics.
+struct RejectedCandidate {
+  enum Reason : uint8_t { kWeak, kWidth, kContinuity };
+  int column = 0;
+  double v = 0;
+  Reason reason = kWeak;
+};
+
+struct StripeDetections {
+  std::vector<StripeDetection> detections;  // sorted by column
+  std::vector<RejectedCandidate> rejected;
+};
+
+// Finds the laser stripe per image column of a BGR image, to subpixel rows.
+//
+// One pass over the pixels computes two column-major signals: the colour
+// dominance D = laser channel - max(other channels) (or the projection on
+// the laser's hue minus the off-hue chroma) and the brightness
+// S = laser channel + max(other channels). D finds candidates: local maxima
+// of D smoothed [1 2 1] that rise above D on both sides (so the edge of a
+// red region is not a stripe). S shapes them: a red stripe and a pink,
+// saturated one (white core, red halo: D dips in the middle, S does not)
+// both peak in S at the centre. The row is a Gaussian fit through the log
+// of S above the local background at the peak, or the midpoint of the
+// half-maximum crossings on a saturated plateau. Profiles wider than
+// max_width_px are rejected (blobs, smears); so are runs of columns that
+// do not link to enough neighbours (speckle, scattered distractors).
+//
+// Reuses internal buffers: one detector per thread.
+class StripeDetector {
+ public:
+  explicit StripeDetector(StripeDetectorOptions options = {});
+
+  const StripeDetectorOptions& options() const { return options_; }
+
+  // `bgr` is 8-bit, 3 channels, any size.
+  void Detect(const cv::Mat& bgr, StripeDetections* result) const;
+  StripeDetections Detect(const cv::Mat& bgr) const {
+    StripeDetections result;
+    Detect(bgr, &result);
+    return result;
+  }
+
+ private:
+  struct Candidate {
+    double v = 0;
+    double quality = 0;
+    int contrast = 0;
+  };
+  void ComputeSignals(const cv::Mat& bgr) const;
+  // Stores the column's valid candidates, strongest first, and returns
+  // their number; appends the invalid ones to `rejected`.
+  int DetectColumn(int column,
+                   Candidate* candidates,
+                   std::vector<RejectedCandidate>* rejected) const;
+  static constexpr int kMaxCandidates = 8;
+
+  StripeDetectorOptions options_;
+  // Scratch, sized on first use for an image size.
+  mutable int width_ = 0, height_ = 0;
+  mutable std::vector<int16_t> dominance_;  // column-major, width x height
+  mutable std::vector<int16_t> brightness_;
+  mutable std::vector<int32_t> smoothed_;      // one column
+  mutable std::vector<Candidate> candidates_;  // kMaxCandidates per column
+  mutable std::vector<int> num_candidates_;
+  mutable std::vector<int> chosen_;  // per column: candidate index or -1
+  mutable std::vector<uint8_t> accepted_;
+};
+
+}  // namespace stripeslam
