@@ -38,6 +38,7 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(frontend)
 add_subdirectory(backend)
 add_subdirectory(calibration)
+add_subdirectory(simulation)
 # calibration/ and simulation/ join as their libraries land.
 add_subdirectory(apps)
 

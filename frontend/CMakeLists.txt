@@ -5,6 +5,7 @@ add_library(stripeslam_frontend STATIC
   geometry/laser_plane.cc
   geometry/pinhole_camera.cc
   io/atomic_file.cc
+  io/calibration_file.cc
   io/carmen_log.cc
   io/csv_reader.cc
   io/recorded_run.cc

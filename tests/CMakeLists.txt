@@ -3,4 +3,5 @@
 add_subdirectory(frontend)
 add_subdirectory(backend)
 add_subdirectory(calibration)
+add_subdirectory(simulation)
 add_subdirectory(apps)

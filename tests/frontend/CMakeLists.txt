@@ -15,3 +15,6 @@ stripeslam_add_test(NAME range_model_test
 stripeslam_add_test(NAME stripe_detector_test
   SRCS stripe/stripe_detector_test.cc stripe/synthetic_stripe.cc
   LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME calibration_file_test
+  SRCS io/calibration_file_test.cc ../support/sample_run.cc
+  LINK_LIBS stripeslam_frontend)

@@ -1,0 +1,3 @@
+stripeslam_add_test(NAME simulation_test
+  SRCS simulate_run_test.cc ../support/sample_run.cc
+  LINK_LIBS stripeslam_simulation)
