@@ -2,6 +2,10 @@
 # matching and loop closure, and the occupancy maps built from the result.
 add_library(stripeslam_backend STATIC
   solver/solver_choice.cc
+  posegraph/gnc_weights.cc
+  posegraph/pose_graph_initialization.cc
+  posegraph/pose_graph_optimizer.cc
+  posegraph/pose_graph_summary.cc
   map/occupancy_grid.cc
   output/graph_text.cc
   output/map_files.cc

@@ -8,6 +8,7 @@ add_library(stripeslam_frontend STATIC
   io/calibration_file.cc
   io/carmen_log.cc
   io/csv_reader.cc
+  io/pose_graph_file.cc
   io/recorded_run.cc
   io/time_series.cc
   range/disparity_range_model.cc

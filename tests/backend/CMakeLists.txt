@@ -8,3 +8,12 @@ stripeslam_add_test(NAME map_test
 stripeslam_add_test(NAME output_test
   SRCS output/output_writer_test.cc map/room_scans.cc
   LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME posegraph_test
+  SRCS posegraph/pose_graph_optimizer_test.cc posegraph/synthetic_pose_graph.cc
+  LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME posegraph_dataset_test
+  SRCS posegraph/pose_graph_dataset_test.cc posegraph/synthetic_pose_graph.cc
+  LINK_LIBS stripeslam_backend)
+stripeslam_add_benchmark(NAME posegraph_benchmark
+  SRCS posegraph_benchmark.cc posegraph/synthetic_pose_graph.cc
+  LINK_LIBS stripeslam_backend)

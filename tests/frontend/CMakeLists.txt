@@ -18,3 +18,6 @@ stripeslam_add_test(NAME stripe_detector_test
 stripeslam_add_test(NAME calibration_file_test
   SRCS io/calibration_file_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME pose_graph_file_test
+  SRCS io/pose_graph_file_test.cc
+  LINK_LIBS stripeslam_frontend)

@@ -1,0 +1,486 @@
+#include "backend/posegraph/pose_graph_optimizer.h"
+
+#include "backend/posegraph/pose_graph_residuals.h"
+#include "backend/solver/solver_choice.h"
+
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace stripeslam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+const SE2d& VertexOf(const PoseGraph2D& graph, int id) {
+  const auto it = graph.vertices.find(id);
+  if (it == graph.vertices.end()) {
+    throw std::invalid_argument("pose graph: an edge names vertex " +
+                                std::to_string(id) + ", which has no pose");
+  }
+  return it->second;
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  std::string line;
+  while (std::getline(stream, line)) lines.push_back(line);
+  return lines;
+}
+
+bool IsConvergence(ceres::TerminationType type) {
+  return type == ceres::CONVERGENCE;
+}
+
+// The Ceres problem of one graph, built once and reused across GNC
+// iterations: each edge's loss is a wrapper whose weight can be reset.
+class PoseGraphProblem {
+ public:
+  PoseGraphProblem(const PoseGraph2D& graph,
+                   const std::map<int, SE2d>& initial,
+                   PoseGraphObjective objective,
+                   bool weighted)
+      : graph_(graph), objective_(objective) {
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.enable_fast_removal = true;
+    problem_ = std::make_unique<ceres::Problem>(problem_options);
+    for (const auto& [id, pose] : initial) {
+      index_of_[id] = static_cast<int>(ids_.size());
+      ids_.push_back(id);
+      poses_.push_back({pose.x, pose.y, NormalizeAngle(pose.theta)});
+    }
+    losses_.resize(graph.edges.size());
+    residual_ids_.resize(graph.edges.size(), nullptr);
+    for (size_t e = 0; e < graph.edges.size(); ++e) {
+      if (weighted) {
+        losses_[e] = std::make_unique<ceres::LossFunctionWrapper>(
+            nullptr, ceres::DO_NOT_TAKE_OWNERSHIP);
+      }
+      AddEdge(e);
+    }
+    for (int id : GaugeAnchors(graph)) {
+      if (problem_->HasParameterBlock(Block(id))) {
+        problem_->SetParameterBlockConstant(Block(id));
+      }
+    }
+  }
+
+  // Scales edge e's cost by `weight` (1: plain least squares). Only for a
+  // problem built `weighted`.
+  void SetWeight(size_t e, double weight) {
+    if (!losses_[e])
+      throw std::logic_error("SetWeight on an unweighted problem");
+    if (weight == 1.0) {
+      losses_[e]->Reset(nullptr, ceres::TAKE_OWNERSHIP);
+    } else {
+      losses_[e]->Reset(
+          new ceres::ScaledLoss(nullptr, weight, ceres::DO_NOT_TAKE_OWNERSHIP),
+          ceres::TAKE_OWNERSHIP);
+    }
+  }
+
+  // (Re-)adds edge e's residual to the problem.
+  void AddEdge(size_t e) {
+    if (residual_ids_[e] != nullptr) return;
+    const PoseGraphEdge& edge = graph_.edges[e];
+    ceres::CostFunction* cost = objective_ == PoseGraphObjective::kChi2
+                                    ? RelativePoseChi2Residual::Create(
+                                          edge.measurement, edge.information)
+                                    : RelativePoseChordalResidual::Create(
+                                          edge.measurement, edge.information);
+    double* block_i = Block(edge.from);
+    double* block_j = Block(edge.to);
+    residual_ids_[e] =
+        problem_->AddResidualBlock(cost, losses_[e].get(), block_i, block_j);
+    for (double* block : {block_i, block_j}) {
+      problem_->SetManifold(block, &manifold_);
+    }
+  }
+
+  void RemoveEdge(size_t e) {
+    if (residual_ids_[e] == nullptr) return;
+    problem_->RemoveResidualBlock(residual_ids_[e]);
+    residual_ids_[e] = nullptr;
+  }
+  bool HasEdge(size_t e) const { return residual_ids_[e] != nullptr; }
+
+  ceres::Solver::Summary Solve(const ceres::Solver::Options& options) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, problem_.get(), &summary);
+    return summary;
+  }
+
+  // The poses as a graph (edges kept only if still in the problem).
+  PoseGraph2D Current(bool kept_edges_only) const {
+    PoseGraph2D out;
+    for (size_t k = 0; k < ids_.size(); ++k) {
+      out.vertices[ids_[k]] = SE2d(poses_[k][0], poses_[k][1], poses_[k][2]);
+    }
+    for (size_t e = 0; e < graph_.edges.size(); ++e) {
+      if (!kept_edges_only || HasEdge(e)) out.edges.push_back(graph_.edges[e]);
+    }
+    return out;
+  }
+
+  double EdgeChi2At(size_t e) const {
+    const PoseGraphEdge& edge = graph_.edges[e];
+    const Eigen::Vector3d error =
+        RelativePoseError(Pose(edge.from), Pose(edge.to), edge.measurement);
+    return error.dot(edge.information * error);
+  }
+
+ private:
+  double* Block(int id) { return poses_[index_of_.at(id)].data(); }
+  const double* Pose(int id) const { return poses_[index_of_.at(id)].data(); }
+
+  const PoseGraph2D& graph_;
+  PoseGraphObjective objective_;
+  std::vector<int> ids_;
+  std::unordered_map<int, int> index_of_;
+  std::vector<std::array<double, 3>> poses_;
+  Pose2Manifold manifold_;
+  std::vector<std::unique_ptr<ceres::LossFunctionWrapper>> losses_;
+  std::vector<ceres::ResidualBlockId> residual_ids_;
+  std::unique_ptr<ceres::Problem> problem_;  // destroyed before the above
+};
+
+ceres::Solver::Options MakeSolverOptions(const PoseGraphOptions& options) {
+  ceres::Solver::Options solver = DefaultSolverOptions(options.num_threads);
+  const auto type = ParseLinearSolverType(options.linear_solver);
+  if (!type) {
+    throw std::invalid_argument("unknown linear solver '" +
+                                options.linear_solver +
+                                "' (try sparse_normal_cholesky, dense_qr, "
+                                "dense_normal_cholesky, cgnr)");
+  }
+  solver.linear_solver_type = *type;
+  solver.minimizer_type = ceres::TRUST_REGION;
+  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver.max_num_iterations = options.max_iterations;
+  // Tight, so the solution really is the optimum.
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  return solver;
+}
+
+std::map<int, SE2d> Initialize(const PoseGraphOptions& options,
+                               const PoseGraph2D& graph,
+                               std::vector<double>* robust_weights) {
+  const ChordalTranslationWeight translation_weight =
+      options.objective == PoseGraphObjective::kChi2
+          ? ChordalTranslationWeight::kInformation
+          : ChordalTranslationWeight::kIsotropic;
+  switch (options.init) {
+    case PoseGraphInit::kFromFile: {
+      std::map<int, SE2d> poses = OdometryInitialization(graph);
+      for (const auto& [id, pose] : graph.vertices) poses[id] = pose;
+      return poses;
+    }
+    case PoseGraphInit::kOdometry:
+      return OdometryInitialization(graph);
+    case PoseGraphInit::kChordal:
+      if (options.robust) {
+        RobustChordalOptions robust;
+        robust.kernel = options.robust_kernel;
+        robust.inlier_probability = options.inlier_probability;
+        robust.mu_factor = options.gnc_mu_factor;
+        robust.translation_weight = translation_weight;
+        return RobustChordalInitialization(graph, robust, robust_weights);
+      }
+      return ChordalInitialization(graph, translation_weight);
+  }
+  return {};
+}
+
+}  // namespace
+
+double EdgeChi2(const PoseGraph2D& graph, const PoseGraphEdge& edge) {
+  const SE2d& pose_i = VertexOf(graph, edge.from);
+  const SE2d& pose_j = VertexOf(graph, edge.to);
+  const double xi[3] = {pose_i.x, pose_i.y, pose_i.theta};
+  const double xj[3] = {pose_j.x, pose_j.y, pose_j.theta};
+  const Eigen::Vector3d error = RelativePoseError(xi, xj, edge.measurement);
+  return error.dot(edge.information * error);
+}
+
+double Chi2Cost(const PoseGraph2D& graph) {
+  double sum = 0;
+  for (const PoseGraphEdge& edge : graph.edges) sum += EdgeChi2(graph, edge);
+  return sum;
+}
+
+double ChordalCost(const PoseGraph2D& graph) {
+  double sum = 0;
+  for (const PoseGraphEdge& edge : graph.edges) {
+    const SE2d& pose_i = VertexOf(graph, edge.from);
+    const SE2d& pose_j = VertexOf(graph, edge.to);
+    const double xi[3] = {pose_i.x, pose_i.y, pose_i.theta};
+    const double xj[3] = {pose_j.x, pose_j.y, pose_j.theta};
+    double residual[6];
+    RelativePoseChordalResidual(edge.measurement, edge.information)(
+        xi, xj, residual);
+    for (double r : residual) sum += r * r;
+  }
+  return sum;
+}
+
+PoseGraphReport OptimizePoseGraph(const PoseGraphOptions& options,
+                                  PoseGraph2D* graph) {
+  if (graph == nullptr) throw std::invalid_argument("graph is null");
+  if (!(options.inlier_probability > 0 && options.inlier_probability < 1)) {
+    throw std::invalid_argument("inlier_probability must be in (0, 1)");
+  }
+  const Clock::time_point start = Clock::now();
+  const ceres::Solver::Options solver_options = MakeSolverOptions(options);
+  for (int id : graph->fixed) {
+    if (!graph->vertices.count(id)) {
+      throw std::invalid_argument("FIX'd vertex " + std::to_string(id) +
+                                  " has no pose to hold");
+    }
+  }
+
+  PoseGraphReport report;
+  report.objective = ToString(options.objective);
+  report.init = ToString(options.init);
+  report.linear_solver = options.linear_solver;
+  report.num_vertices = static_cast<int>(graph->AllIds().size());
+  report.num_edges = static_cast<int>(graph->edges.size());
+  for (const auto& edge : graph->edges) {
+    report.num_loop_closures += edge.loop_closure ? 1 : 0;
+  }
+
+  std::vector<double> weights;
+  const std::map<int, SE2d> initial = Initialize(options, *graph, &weights);
+  report.init_seconds = SecondsSince(start);
+  {
+    PoseGraph2D at_init = *graph;
+    at_init.vertices = initial;
+    report.initial_chi2 = Chi2Cost(at_init);
+    report.initial_chordal = ChordalCost(at_init);
+  }
+
+  PoseGraphProblem problem(
+      *graph, initial, options.objective, /*weighted=*/options.robust);
+  const size_t num_edges = graph->edges.size();
+  if (options.robust) {
+    const double c2 = ChiSquaredQuantile(options.inlier_probability, 3);
+    const bool warm = !weights.empty();
+    if (!warm) weights.assign(num_edges, 1.0);
+    double mu = 1.0;
+    if (!warm) {
+      double max_r2 = 0;
+      for (size_t e = 0; e < num_edges; ++e) {
+        if (graph->edges[e].loop_closure) {
+          max_r2 = std::max(max_r2, problem.EdgeChi2At(e));
+        }
+      }
+      mu = GncInitialMu(options.robust_kernel, max_r2, c2);
+    }
+    ceres::Solver::Options inner = solver_options;
+    inner.max_num_iterations = options.gnc_inner_iterations;
+    inner.function_tolerance = 1e-8;
+    inner.parameter_tolerance = 1e-10;
+    for (int iteration = 0; iteration < options.max_gnc_iterations;
+         ++iteration) {
+      for (size_t e = 0; e < num_edges; ++e) {
+        if (graph->edges[e].loop_closure) problem.SetWeight(e, weights[e]);
+      }
+      const ceres::Solver::Summary summary = problem.Solve(inner);
+      report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      ++report.gnc_iterations;
+      bool binary = true, changed = false;
+      for (size_t e = 0; e < num_edges; ++e) {
+        if (!graph->edges[e].loop_closure) continue;
+        const double w =
+            GncWeight(options.robust_kernel, problem.EdgeChi2At(e), c2, mu);
+        binary = binary && (w < 1e-6 || w > 1 - 1e-6);
+        changed = changed || std::abs(w - weights[e]) > 1e-6;
+        weights[e] = w;
+      }
+      if (GncReachedKernel(options.robust_kernel, mu) ||
+          (options.robust_kernel == GncKernel::kTruncatedLeastSquares &&
+           binary && !changed)) {
+        break;
+      }
+      mu = GncNextMu(options.robust_kernel, mu, options.gnc_mu_factor);
+    }
+    // Rejection pass, then plain solves on the inliers. GNC can lock a
+    // true loop closure out early, and an edge left out of the solve looks
+    // worse than it is (its leave-one-out chi2 can be several times its
+    // chi2 in the solve), so rejected edges below readmission_factor * c2
+    // come back for one solve and are judged again by c2.
+    std::vector<bool> rejected(num_edges, false);
+    const auto reject_above_threshold = [&] {
+      bool changed = false;
+      for (size_t e = 0; e < num_edges; ++e) {
+        if (!graph->edges[e].loop_closure || rejected[e]) continue;
+        problem.SetWeight(e, 1.0);
+        if (problem.EdgeChi2At(e) > c2) {
+          problem.RemoveEdge(e);
+          rejected[e] = changed = true;
+        }
+      }
+      return changed;
+    };
+    const auto solve = [&] {
+      const ceres::Solver::Summary summary = problem.Solve(inner);
+      report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    };
+    reject_above_threshold();
+    constexpr int kReadmissionRounds = 4;
+    for (int round = 0; round < kReadmissionRounds; ++round) {
+      solve();
+      bool readmitted = false;
+      for (size_t e = 0; e < num_edges; ++e) {
+        if (rejected[e] &&
+            problem.EdgeChi2At(e) <= options.readmission_factor * c2) {
+          problem.AddEdge(e);
+          rejected[e] = false;
+          readmitted = true;
+        }
+      }
+      if (!readmitted) break;
+      solve();
+      if (!reject_above_threshold()) break;
+    }
+    for (size_t e = 0; e < num_edges; ++e) {
+      if (rejected[e]) {
+        report.rejected_edge_indices.push_back(static_cast<int>(e));
+      }
+    }
+    report.rejected_loop_closures =
+        static_cast<int>(report.rejected_edge_indices.size());
+  }
+
+  ceres::Solver::Summary summary = problem.Solve(solver_options);
+  report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+  report.full_report = SplitLines(summary.FullReport());
+  // A Gauss-Newton-like polish: LM with a huge trust region from the
+  // solution takes full Newton steps and confirms the optimum.
+  ceres::Solver::Options polish = solver_options;
+  polish.initial_trust_region_radius = 1e12;
+  polish.max_trust_region_radius = 1e16;
+  polish.max_num_iterations = 20;
+  const ceres::Solver::Summary polished = problem.Solve(polish);
+  report.iterations += static_cast<int>(polished.iterations.size()) - 1;
+  report.termination = ceres::TerminationTypeToString(summary.termination_type);
+  report.converged = IsConvergence(polished.termination_type);
+
+  const PoseGraph2D kept = problem.Current(/*kept_edges_only=*/true);
+  report.final_chi2 = Chi2Cost(kept);
+  report.final_chordal = ChordalCost(kept);
+  const PoseGraph2D all = problem.Current(/*kept_edges_only=*/false);
+  report.final_chi2_all_edges = Chi2Cost(all);
+  for (const auto& [id, pose] : all.vertices) graph->vertices[id] = pose;
+  report.seconds = SecondsSince(start);
+  return report;
+}
+
+nlohmann::json PoseGraphReport::ToJson() const {
+  nlohmann::json json;
+  json["objective"] = objective;
+  json["init"] = init;
+  json["linear_solver"] = linear_solver;
+  json["vertices"] = num_vertices;
+  json["edges"] = num_edges;
+  json["loop_closures"] = num_loop_closures;
+  json["initial_chi2"] = initial_chi2;
+  json["final_chi2"] = final_chi2;
+  json["initial_chordal"] = initial_chordal;
+  json["final_chordal"] = final_chordal;
+  json["final_chi2_all_edges"] = final_chi2_all_edges;
+  json["iterations"] = iterations;
+  json["gnc_iterations"] = gnc_iterations;
+  json["termination"] = termination;
+  json["converged"] = converged;
+  json["seconds"] = seconds;
+  json["init_seconds"] = init_seconds;
+  json["rejected_loop_closures"] = rejected_loop_closures;
+  json["rejected_edge_indices"] = rejected_edge_indices;
+  json["ceres_full_report"] = full_report;
+  return json;
+}
+
+std::string PoseGraphReport::ToText() const {
+  std::string out;
+  char line[256];
+  const auto add = [&](const char* format, auto... values) {
+    std::snprintf(line, sizeof(line), format, values...);
+    out += line;
+  };
+  add("objective        %s (init %s, solver %s)\n",
+      objective.c_str(),
+      init.c_str(),
+      linear_solver.c_str());
+  add("graph            %d vertices, %d edges, %d loop closures\n",
+      num_vertices,
+      num_edges,
+      num_loop_closures);
+  add("chi2             %.10g -> %.10g\n", initial_chi2, final_chi2);
+  add("chordal (SE-Sync f) %.10g -> %.10g\n", initial_chordal, final_chordal);
+  if (rejected_loop_closures > 0 || gnc_iterations > 0) {
+    add("robust           %d GNC iterations, %d loop closures rejected "
+        "(chi2 over all edges %.10g)\n",
+        gnc_iterations,
+        rejected_loop_closures,
+        final_chi2_all_edges);
+  }
+  add("iterations       %d, termination %s%s\n",
+      iterations,
+      termination.c_str(),
+      converged ? "" : " (not converged)");
+  add("time             %.3f s (initialization %.3f s)\n",
+      seconds,
+      init_seconds);
+  return out;
+}
+
+std::optional<PoseGraphObjective> ParsePoseGraphObjective(
+    const std::string& name) {
+  if (name == "chi2") return PoseGraphObjective::kChi2;
+  if (name == "chordal") return PoseGraphObjective::kChordal;
+  return std::nullopt;
+}
+
+std::optional<PoseGraphInit> ParsePoseGraphInit(const std::string& name) {
+  if (name == "file") return PoseGraphInit::kFromFile;
+  if (name == "odometry") return PoseGraphInit::kOdometry;
+  if (name == "chordal") return PoseGraphInit::kChordal;
+  return std::nullopt;
+}
+
+std::string ToString(PoseGraphObjective objective) {
+  return objective == PoseGraphObjective::kChi2 ? "chi2" : "chordal";
+}
+
+std::string ToString(PoseGraphInit init) {
+  switch (init) {
+    case PoseGraphInit::kFromFile:
+      return "file";
+    case PoseGraphInit::kOdometry:
+      return "odometry";
+    case PoseGraphInit::kChordal:
+      return "chordal";
+  }
+  return "?";
+}
+
+}  // namespace stripeslam
