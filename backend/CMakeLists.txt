@@ -6,6 +6,18 @@ add_library(stripeslam_backend STATIC
   posegraph/pose_graph_initialization.cc
   posegraph/pose_graph_optimizer.cc
   posegraph/pose_graph_summary.cc
+  scan_matching/ceres_scan_matcher.cc
+  scan_matching/correlative_scan_matcher.cc
+  scan_matching/likelihood_grid.cc
+  scan_matching/scan_matcher.cc
+  laser_slam/carmen_pipeline.cc
+  laser_slam/carmen_summary.cc
+  laser_slam/laser_pose_graph.cc
+  laser_slam/laser_slam_options.cc
+  laser_slam/loop_closure.cc
+  evaluation/groundtruth_metric.cc
+  evaluation/relation_metric.cc
+  evaluation/trajectory_lookup.cc
   map/occupancy_grid.cc
   output/graph_text.cc
   output/map_files.cc
@@ -14,13 +26,10 @@ add_library(stripeslam_backend STATIC
   output/saved_result.cc
   output/text_format.cc
   output/trajectory_files.cc
-  scan_matching/ceres_scan_matcher.cc
-  scan_matching/correlative_scan_matcher.cc
-  scan_matching/likelihood_grid.cc
-  scan_matching/scan_matcher.cc
-  laser_slam/carmen_pipeline.cc
-  laser_slam/laser_pose_graph.cc
-  laser_slam/laser_slam_options.cc
-  laser_slam/loop_closure.cc
+  report/html_report.cc
+  stripe_slam/motion_source.cc
+  stripe_slam/point_associations.cc
+  stripe_slam/stripe_slam_options.cc
+  stripe_slam/stripe_smoother.cc
 )
 target_link_libraries(stripeslam_backend PUBLIC stripeslam_frontend)
