@@ -232,7 +232,7 @@ std::string FlowList(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-RunConfig ReadRunConfig(const std::string& path) {
+RunConfig ReadRunConfig(const std::string& path) try {
   const YAML::Node root = LoadYaml(path);
   RunConfig config;
   config.format =
@@ -301,9 +301,12 @@ RunConfig ReadRunConfig(const std::string& path) {
   }
   config.chain = KinematicChain(std::move(links));
   return config;
+} catch (const YAML::Exception& e) {
+  // A node of the wrong shape (a scalar where a mapping belongs, ...).
+  throw InputError(path, e.mark.line + 1, "malformed YAML: " + e.msg);
 }
 
-CameraSensor ReadCameraSensor(const std::string& path) {
+CameraSensor ReadCameraSensor(const std::string& path) try {
   const YAML::Node root = LoadYaml(path);
   CameraSensor sensor;
   if (root["rate_hz"])
@@ -360,9 +363,12 @@ CameraSensor ReadCameraSensor(const std::string& path) {
     if (k.size() > 4) camera.k3 = k[4];
   }
   return sensor;
+} catch (const YAML::Exception& e) {
+  // A node of the wrong shape (a scalar where a mapping belongs, ...).
+  throw InputError(path, e.mark.line + 1, "malformed YAML: " + e.msg);
 }
 
-LaserSensor ReadLaserSensor(const std::string& path) {
+LaserSensor ReadLaserSensor(const std::string& path) try {
   const YAML::Node root = LoadYaml(path);
   LaserSensor sensor;
   if (root["frame"])
@@ -387,6 +393,9 @@ LaserSensor ReadLaserSensor(const std::string& path) {
   if (root["color"])
     sensor.color = As<std::string>(root["color"], path, "color");
   return sensor;
+} catch (const YAML::Exception& e) {
+  // A node of the wrong shape (a scalar where a mapping belongs, ...).
+  throw InputError(path, e.mark.line + 1, "malformed YAML: " + e.msg);
 }
 
 std::vector<double> RecordedRun::JointsAt(int64_t timestamp_ns) const {
