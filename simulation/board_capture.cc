@@ -47,7 +47,8 @@ PinholeCamera PerturbIntrinsics(const PinholeCamera& nominal, Rng* rng) {
 
 // Geometry of the board in its own frame: inner corners at (i s, j s, 0);
 // squares from -s to cols s (x) and -s to rows s (y); a white margin of
-// half a square beyond.
+// one square beyond (what corner detectors expect). Printed black is not
+// perfectly black, so the stripe stays (dimly) visible on it.
 struct Board {
   int cols = 9, rows = 6;
   double square = 0.025;
@@ -58,7 +59,7 @@ struct Board {
   }
   // Albedo at a board point, or negative outside the board.
   double Albedo(double x, double y) const {
-    const double margin = 0.5 * square;
+    const double margin = square;
     if (x < -square - margin || x > cols * square + margin ||
         y < -square - margin || y > rows * square + margin) {
       return -1;
@@ -68,13 +69,13 @@ struct Board {
     }
     const int i = static_cast<int>(std::floor(x / square + 1));
     const int j = static_cast<int>(std::floor(y / square + 1));
-    return ((i + j) % 2 == 0) ? 0.05 : 0.85;
+    return ((i + j) % 2 == 0) ? 0.08 : 0.85;
   }
   // The outer corners of the white margin (for visibility checks).
   std::vector<Eigen::Vector3d> Outline() const {
-    const double lo = -1.5 * square;
-    const double hx = cols * square + 0.5 * square;
-    const double hy = rows * square + 0.5 * square;
+    const double lo = -2.0 * square;
+    const double hx = (cols + 1) * square;
+    const double hy = (rows + 1) * square;
     return {{lo, lo, 0}, {hx, lo, 0}, {hx, hy, 0}, {lo, hy, 0}};
   }
 };
@@ -87,9 +88,9 @@ Rigid3d DrawBoardPose(const Board& board,
                       const LaserPlaned* plane,
                       Rng* rng) {
   for (int attempt = 0; attempt < 10000; ++attempt) {
-    const double distance = rng->Uniform(0.28, 0.55);
-    const Eigen::Matrix3d rotation = RotationFromRpy(rng->Uniform(-0.5, 0.5),
-                                                     rng->Uniform(-0.5, 0.5),
+    const double distance = rng->Uniform(0.26, 0.45);
+    const Eigen::Matrix3d rotation = RotationFromRpy(rng->Uniform(-0.45, 0.45),
+                                                     rng->Uniform(-0.45, 0.45),
                                                      rng->Uniform(-0.35, 0.35));
     // Board centre: somewhere in the central part of the view.
     Eigen::Vector3d center(rng->Uniform(-0.25, 0.25) * distance,
@@ -240,7 +241,7 @@ cv::Mat RenderBoard(const Board& board,
       const double speckle = std::max(
           0.0, 1.0 + 0.2 * (2 * HashToUnit(HashCombine(noise_seed, i)) - 1));
       AddLaserLight(Eigen::Vector3d::Constant(albedo[i]),
-                    450.0 * profile[i] * speckle,
+                    300.0 * profile[i] * speckle,
                     &bgr[3 * i]);
     }
   }

@@ -1,3 +1,4 @@
 stripeslam_add_test(NAME simulation_test
-  SRCS simulate_run_test.cc ../support/sample_run.cc
+  SRCS simulate_run_test.cc scene_test.cc board_capture_test.cc
+       ../support/sample_run.cc
   LINK_LIBS stripeslam_simulation)
