@@ -17,3 +17,9 @@ stripeslam_add_test(NAME posegraph_dataset_test
 stripeslam_add_benchmark(NAME posegraph_benchmark
   SRCS posegraph_benchmark.cc posegraph/synthetic_pose_graph.cc
   LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME laser_slam_test
+  SRCS laser_slam/laser_slam_test.cc
+  LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME evaluation_test
+  SRCS evaluation/evaluation_test.cc
+  LINK_LIBS stripeslam_backend)
