@@ -8,6 +8,9 @@ stripeslam_add_test(NAME map_test
 stripeslam_add_test(NAME output_test
   SRCS output/output_writer_test.cc map/room_scans.cc
   LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME html_report_test
+  SRCS report/html_report_test.cc
+  LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME posegraph_test
   SRCS posegraph/pose_graph_optimizer_test.cc posegraph/synthetic_pose_graph.cc
   LINK_LIBS stripeslam_backend)
@@ -17,9 +20,15 @@ stripeslam_add_test(NAME posegraph_dataset_test
 stripeslam_add_benchmark(NAME posegraph_benchmark
   SRCS posegraph_benchmark.cc posegraph/synthetic_pose_graph.cc
   LINK_LIBS stripeslam_backend)
+stripeslam_add_benchmark(NAME map_benchmark
+  SRCS map_benchmark.cc
+  LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME laser_slam_test
   SRCS laser_slam/laser_slam_test.cc
   LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME evaluation_test
   SRCS evaluation/evaluation_test.cc
+  LINK_LIBS stripeslam_backend)
+stripeslam_add_benchmark(NAME laser_slam_benchmark
+  SRCS laser_slam_benchmark.cc
   LINK_LIBS stripeslam_backend)
