@@ -11,6 +11,9 @@ add_library(stripeslam_frontend STATIC
   io/pose_graph_file.cc
   io/recorded_run.cc
   io/time_series.cc
+  odometry/motion_model.cc
+  odometry/odometry_motion_model.cc
+  odometry/walk_motion_model.cc
   range/disparity_range_model.cc
   range/horizon.cc
   range/range_model.cc
