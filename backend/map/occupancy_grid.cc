@@ -11,6 +11,9 @@
 namespace stripeslam {
 namespace {
 
+// Sub-cell resolution of the ray traversal.
+constexpr int64_t kSubcells = 1024;
+
 bool IsFinite(const Eigen::Vector2d& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y());
 }
@@ -34,6 +37,16 @@ Eigen::Vector2d RayEnd(const Eigen::Vector2d& sensor_in_world,
   if (range <= max_range_meters) return end_in_world;
   *hit = false;
   return sensor_in_world + ray * (max_range_meters / range);
+}
+
+// The cell of a point as CastFreeRay rounds it, so the hit cell and the
+// ray's last cell always agree.
+Eigen::Vector2i FixedPointCell(const Eigen::Vector2d& point_in_cells) {
+  return Eigen::Vector2i(
+      static_cast<int>(std::llround(point_in_cells.x() * kSubcells) /
+                       kSubcells),
+      static_cast<int>(std::llround(point_in_cells.y() * kSubcells) /
+                       kSubcells));
 }
 
 }  // namespace
@@ -283,9 +296,7 @@ void OccupancyGrid::InsertScan(const MapScan& scan) {
   // Hits first, so that the misses of the same scan leave them alone.
   for (const Ray& ray : rays_) {
     if (!ray.hit) continue;
-    const Eigen::Vector2i cell(
-        static_cast<int>(std::floor(ray.end_in_cells.x())),
-        static_cast<int>(std::floor(ray.end_in_cells.y())));
+    const Eigen::Vector2i cell = FixedPointCell(ray.end_in_cells);
     const size_t index = geometry_.FlatIndex(cell);
     ++cells_visited_;
     if (scan_stamps_[index] == stamp) continue;
@@ -300,61 +311,60 @@ void OccupancyGrid::InsertScan(const MapScan& scan) {
   }
 }
 
-// Amanatides & Woo's exact traversal: every cell the segment touches, in
-// order. The step counts per axis are fixed up front from the end cells, so
-// rounding can never walk outside the box of the two end cells (both are in
+// Amanatides & Woo's exact traversal, in integers: every cell the segment
+// touches, in order. Coordinates are fixed point (kSubcells per cell); the
+// next x border comes first when dist_x / |dx| < dist_y / |dy|, compared
+// cross-multiplied. The step counts per axis are fixed up front from the end
+// cells, so the walk never leaves the box of the two end cells (both in
 // the grid).
 void OccupancyGrid::CastFreeRay(const Eigen::Vector2d& start_in_cells,
                                 const Eigen::Vector2d& end_in_cells,
                                 bool include_end) {
-  const int x0 = static_cast<int>(std::floor(start_in_cells.x()));
-  const int y0 = static_cast<int>(std::floor(start_in_cells.y()));
-  const int x1 = static_cast<int>(std::floor(end_in_cells.x()));
-  const int y1 = static_cast<int>(std::floor(end_in_cells.y()));
-  const double dx = end_in_cells.x() - start_in_cells.x();
-  const double dy = end_in_cells.y() - start_in_cells.y();
+  const int64_t sx = std::llround(start_in_cells.x() * kSubcells);
+  const int64_t sy = std::llround(start_in_cells.y() * kSubcells);
+  const int64_t ex = std::llround(end_in_cells.x() * kSubcells);
+  const int64_t ey = std::llround(end_in_cells.y() * kSubcells);
+  const int64_t x0 = sx / kSubcells, y0 = sy / kSubcells;  // non-negative
+  const int64_t x1 = ex / kSubcells, y1 = ey / kSubcells;
+  const int64_t abs_dx = std::abs(ex - sx), abs_dy = std::abs(ey - sy);
   const ptrdiff_t width = geometry_.width_cells();
   const ptrdiff_t step_x = x1 >= x0 ? 1 : -1;
   const ptrdiff_t step_y = y1 >= y0 ? width : -width;
-  int remaining_x = std::abs(x1 - x0);
-  int remaining_y = std::abs(y1 - y0);
-  constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  // Ray parameter t in [0, 1] at the next x and y cell borders.
-  const double delta_x = dx != 0.0 ? 1.0 / std::abs(dx) : kInfinity;
-  const double delta_y = dy != 0.0 ? 1.0 / std::abs(dy) : kInfinity;
-  double next_x = dx != 0.0 ? (dx > 0 ? x0 + 1 - start_in_cells.x()
-                                      : start_in_cells.x() - x0) *
-                                  delta_x
-                            : kInfinity;
-  double next_y = dy != 0.0 ? (dy > 0 ? y0 + 1 - start_in_cells.y()
-                                      : start_in_cells.y() - y0) *
-                                  delta_y
-                            : kInfinity;
-  ptrdiff_t index = y0 * width + x0;
-  const int steps = remaining_x + remaining_y;
+  int64_t remaining_x = std::abs(x1 - x0);
+  int64_t remaining_y = std::abs(y1 - y0);
+  // Distance to the next border times the other axis' extent.
+  int64_t next_x =
+      (ex >= sx ? (x0 + 1) * kSubcells - sx : sx - x0 * kSubcells) * abs_dy;
+  int64_t next_y =
+      (ey >= sy ? (y0 + 1) * kSubcells - sy : sy - y0 * kSubcells) * abs_dx;
+  const int64_t delta_x = kSubcells * abs_dy;
+  const int64_t delta_y = kSubcells * abs_dx;
+  ptrdiff_t index = static_cast<ptrdiff_t>(y0) * width + x0;
+  const int64_t steps = remaining_x + remaining_y;
   const uint16_t stamp = current_stamp_;
   uint16_t* stamps = scan_stamps_.data();
   float* log_odds = log_odds_.data();
   const float miss = miss_log_odds_;
   const float floor_log_odds = min_log_odds_;
-  for (int k = 0; k < steps; ++k) {
-    if (stamps[index] != stamp) {
-      stamps[index] = stamp;
-      log_odds[index] = std::max(log_odds[index] + miss, floor_log_odds);
-    }
+  auto update = [&](ptrdiff_t i) {
+    // Branch-free: near the sensor, fresh and seen cells alternate.
+    const float value = log_odds[i];
+    const float missed = std::max(value + miss, floor_log_odds);
+    log_odds[i] = stamps[i] != stamp ? missed : value;
+    stamps[i] = stamp;
+  };
+  for (int64_t k = 0; k < steps; ++k) {
+    update(index);
     const bool along_x =
         remaining_y == 0 || (remaining_x > 0 && next_x < next_y);
     index += along_x ? step_x : step_y;
-    next_x += along_x ? delta_x : 0.0;
-    next_y += along_x ? 0.0 : delta_y;
+    next_x += along_x ? delta_x : 0;
+    next_y += along_x ? 0 : delta_y;
     remaining_x -= along_x;
     remaining_y -= !along_x;
   }
+  if (include_end) update(index);
   cells_visited_ += static_cast<uint64_t>(steps) + (include_end ? 1 : 0);
-  if (include_end && stamps[index] != stamp) {
-    stamps[index] = stamp;
-    log_odds[index] = std::max(log_odds[index] + miss, floor_log_odds);
-  }
 }
 
 }  // namespace stripeslam

@@ -178,7 +178,12 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
     report["outputs"] = files;
     write("report.json", report.dump(2) + "\n");
   }
-  if (options.write_saved_state) WriteSavedResult(result, out_dir);
+  if (options.write_saved_state) {
+    WriteSavedResult(result,
+                     out_dir,
+                     {{"resolution_meters", options.resolution_meters},
+                      {"max_range_meters", options.max_range_meters}});
+  }
 }
 
 }  // namespace stripeslam

@@ -220,7 +220,8 @@ PoseGraph2D DecodePoseGraph(const std::string& bytes, const std::string& file) {
 }
 
 void WriteSavedResult(const SmoothingResult& result,
-                      const std::string& out_dir) {
+                      const std::string& out_dir,
+                      const nlohmann::json& render) {
   const std::filesystem::path folder =
       std::filesystem::path(out_dir) / "result";
   MakeDirectories(folder.string());
@@ -252,14 +253,14 @@ void WriteSavedResult(const SmoothingResult& result,
   manifest["graph_vertices"] = result.graph.vertices.size();
   manifest["graph_edges"] = result.graph.edges.size();
   manifest["has_calibration"] = result.calibration_yaml.has_value();
+  manifest["render"] = render;
   WriteFileAtomically(path("manifest.json"), manifest.dump(2) + "\n");
 }
 
-SmoothingResult ReadSavedResult(const std::string& out_dir) {
+nlohmann::json ReadSavedManifest(const std::string& out_dir) {
   const std::filesystem::path folder =
       std::filesystem::path(out_dir) / "result";
-  auto path = [&](const char* name) { return (folder / name).string(); };
-  const std::string manifest_path = path("manifest.json");
+  const std::string manifest_path = (folder / "manifest.json").string();
   if (!std::filesystem::exists(manifest_path)) {
     throw InputError(manifest_path,
                      0,
@@ -282,6 +283,15 @@ SmoothingResult ReadSavedResult(const std::string& out_dir) {
                      std::string("expected format \"") + kManifestFormat +
                          "\"; re-run `stripeslam smooth` with this version");
   }
+  return manifest;
+}
+
+SmoothingResult ReadSavedResult(const std::string& out_dir) {
+  const std::filesystem::path folder =
+      std::filesystem::path(out_dir) / "result";
+  auto path = [&](const char* name) { return (folder / name).string(); };
+  const std::string manifest_path = path("manifest.json");
+  const nlohmann::json manifest = ReadSavedManifest(out_dir);
   SmoothingResult result;
   result.input = manifest.value("input", "");
   result.trajectory = ParseTrajectoryCsv(ReadWholeFile(path("trajectory.csv")),

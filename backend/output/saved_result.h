@@ -18,8 +18,14 @@ namespace stripeslam {
 //   report.json              SmoothingResult::report as given
 //   calibration.yaml         only when the result has one
 // Each file is written atomically.
+// `render` (the map resolution and max range used) is kept in the manifest
+// so `export` re-renders the same way unless told otherwise.
 void WriteSavedResult(const SmoothingResult& result,
-                      const std::string& out_dir);
+                      const std::string& out_dir,
+                      const nlohmann::json& render = nlohmann::json::object());
+
+// OUT/result/manifest.json, checked for the format; throws InputError.
+nlohmann::json ReadSavedManifest(const std::string& out_dir);
 
 // Reads OUT/result/ back. Throws InputError naming the file when it is
 // missing, of another format version, or corrupt.
