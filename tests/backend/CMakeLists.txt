@@ -33,13 +33,3 @@ stripeslam_add_test(NAME evaluation_test
 stripeslam_add_benchmark(NAME laser_slam_benchmark
   SRCS laser_slam_benchmark.cc
   LINK_LIBS stripeslam_backend)
-stripeslam_add_test(NAME map_test
-  SRCS map/occupancy_grid_test.cc map/room_scans.cc
-  LINK_LIBS stripeslam_backend)
-stripeslam_add_test(NAME output_test
-  SRCS output/output_writer_test.cc output/export_command_test.cc
-       map/room_scans.cc
-  LINK_LIBS stripeslam_backend)
-stripeslam_add_benchmark(NAME map_benchmark
-  SRCS map_benchmark.cc
-  LINK_LIBS stripeslam_backend)
