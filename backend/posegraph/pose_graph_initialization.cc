@@ -312,7 +312,14 @@ std::map<int, SE2d> RobustChordalInitialization(
   }
   const double c2 = ChiSquaredQuantile(options.inlier_probability, 1);
   std::vector<double> weights(m, 1.0);
-  std::vector<double> theta = problem.SolveRotations(weights);
+  // GNC starts from the odometry chain's rotations, which no loop closure
+  // (true or false) has touched, rather than from the corrupted least
+  // squares over every edge.
+  const std::map<int, SE2d> odometry = OdometryInitialization(graph);
+  std::vector<double> theta(problem.index.ids.size());
+  for (size_t k = 0; k < theta.size(); ++k) {
+    theta[k] = odometry.at(problem.index.ids[k]).theta;
+  }
   std::vector<double> r2(m, 0.0);
   const auto update_residuals = [&] {
     double max_r2 = 0;
@@ -348,6 +355,54 @@ std::map<int, SE2d> RobustChordalInitialization(
     if (graph.edges[e].loop_closure) weights[e] = r2[e] <= c2 ? 1.0 : 0.0;
   }
   theta = problem.SolveRotations(weights);
+
+  // GNC again on the translation step with these rotations: a false loop
+  // closure whose rotation happens to agree still has a wrong translation.
+  const double c2_translation =
+      ChiSquaredQuantile(options.inlier_probability, 2);
+  std::map<int, SE2d> poses =
+      problem.SolveTranslations(theta, options.translation_weight, weights);
+  const auto translation_r2 = [&](size_t e) {
+    const PoseGraphEdge& edge = graph.edges[e];
+    const SE2d& pose_i = poses.at(edge.from);
+    const SE2d& pose_j = poses.at(edge.to);
+    const Eigen::Vector2d error =
+        pose_i.rotation().transpose() *
+            (pose_j.translation() - pose_i.translation()) -
+        edge.measurement.translation();
+    return error.dot(edge.information.topLeftCorner<2, 2>() * error);
+  };
+  std::vector<bool> candidate(m);
+  double max_translation_r2 = 0;
+  for (size_t e = 0; e < m; ++e) {
+    candidate[e] = graph.edges[e].loop_closure && weights[e] > 0;
+    if (candidate[e]) {
+      max_translation_r2 = std::max(max_translation_r2, translation_r2(e));
+    }
+  }
+  mu = GncInitialMu(options.kernel, max_translation_r2, c2_translation);
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    bool binary = true;
+    for (size_t e = 0; e < m; ++e) {
+      if (!candidate[e]) continue;
+      weights[e] =
+          GncWeight(options.kernel, translation_r2(e), c2_translation, mu);
+      binary = binary && (weights[e] < 1e-6 || weights[e] > 1 - 1e-6);
+    }
+    poses =
+        problem.SolveTranslations(theta, options.translation_weight, weights);
+    if (GncReachedKernel(options.kernel, mu) ||
+        (binary && options.kernel == GncKernel::kTruncatedLeastSquares &&
+         iteration > 0)) {
+      break;
+    }
+    mu = GncNextMu(options.kernel, mu, options.mu_factor);
+  }
+  for (size_t e = 0; e < m; ++e) {
+    if (candidate[e]) {
+      weights[e] = translation_r2(e) <= c2_translation ? 1.0 : 0.0;
+    }
+  }
   if (edge_weights != nullptr) *edge_weights = weights;
   return problem.SolveTranslations(theta, options.translation_weight, weights);
 }
