@@ -9,7 +9,10 @@ add_library(stripeslam_calibration STATIC
   disparity_table_fit.cc
   motion_calibration.cc
   image_folder.cc
+  laser_calibration.cc
+  laser_refinement.cc
   plane_fit.cc
   sensor_yaml.cc
+  stripe_pixels.cc
 )
 target_link_libraries(stripeslam_calibration PUBLIC stripeslam_backend)

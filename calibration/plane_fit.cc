@@ -1,5 +1,6 @@
 #include "calibration/plane_fit.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include <cmath>

@@ -6,10 +6,12 @@
 #include "calibration/disparity_table.h"
 #include "calibration/disparity_table_fit.h"
 #include "calibration/image_folder.h"
+#include "calibration/laser_calibration.h"
 #include "calibration/motion_calibration.h"
 #include "calibration/sensor_yaml.h"
 #include "frontend/io/atomic_file.h"
 #include "frontend/io/input_error.h"
+#include "frontend/io/recorded_run.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +60,13 @@ struct CameraArgs {
   double rate_hz = 15;
 };
 
+struct LaserArgs {
+  BoardArgs board;
+  std::string camera;
+  std::string color = "red";
+  std::string out = "laser0.yaml";
+};
+
 struct MotionArgs {
   std::string csv;
   std::string out = "motion.yaml";
@@ -91,6 +100,35 @@ int RunCamera(const CameraArgs& args) {
       args.out,
       FormatCameraSensorYaml(calibration.camera, args.rate_hz, comment));
   Say(FormatCameraReport(calibration));
+  Say("wrote " + args.out + "\n");
+  return kExitOk;
+}
+
+int RunLaser(const LaserArgs& args) {
+  LaserCalibrationOptions options;
+  options.board =
+      ParseBoardTarget(args.board.board, args.board.square, args.board.pattern);
+  options.color = ParseLaserColor(args.color);
+  const CameraSensor camera = ReadCameraSensor(args.camera);
+  const LaserCalibration calibration = CalibrateLaserFromImages(
+      ListImages(args.board.images), camera.camera, options, args.board.images);
+  char comment[320];
+  std::snprintf(comment,
+                sizeof(comment),
+                "Calibrated by `stripeslam calibrate laser` from %s\n"
+                "with the camera %s: stripe %.3f px RMS, plane %.3f mm RMS.",
+                args.board.images.c_str(),
+                args.camera.c_str(),
+                calibration.stripe_rms_px,
+                calibration.plane_rms_mm);
+  WriteOutput(args.out,
+              FormatLaserSensorYaml(calibration.plane,
+                                    "cam0",
+                                    options.color.name,
+                                    calibration.std,
+                                    calibration.plane_rms_mm,
+                                    comment));
+  Say(FormatLaserReport(calibration));
   Say("wrote " + args.out + "\n");
   return kExitOk;
 }
@@ -138,6 +176,24 @@ CommandRunner AddCalibrate(CLI::App* parent) {
       ->add_option("--rate-hz", camera->rate_hz, "Frame rate to write [Hz]")
       ->capture_default_str();
 
+  auto laser = std::make_shared<LaserArgs>();
+  auto* laser_cmd = sub->add_subcommand(
+      "laser",
+      "The laser plane in cam0 from board images crossed by the stripe.\n"
+      "Example: stripeslam calibrate laser --images captures/laser --board "
+      "9x6 --square 0.025 --camera cam0.yaml --color green --out laser0.yaml");
+  AddBoardOptions(laser_cmd, &laser->board);
+  laser_cmd
+      ->add_option("--camera", laser->camera, "cam0/sensor.yaml of the camera")
+      ->required();
+  laser_cmd
+      ->add_option("--color",
+                   laser->color,
+                   "Laser colour: red, green, blue or a hue in degrees")
+      ->capture_default_str();
+  laser_cmd->add_option("--out", laser->out, "Output laser0/sensor.yaml")
+      ->capture_default_str();
+
   auto motion = std::make_shared<MotionArgs>();
   auto* motion_cmd = sub->add_subcommand(
       "motion",
@@ -175,6 +231,7 @@ CommandRunner AddCalibrate(CLI::App* parent) {
 
   return [=]() {
     if (camera_cmd->parsed()) return RunCamera(*camera);
+    if (laser_cmd->parsed()) return RunLaser(*laser);
     if (motion_cmd->parsed()) return RunMotion(*motion);
     if (table_cmd->parsed()) return RunTable(*table);
     return static_cast<int>(kExitUsage);

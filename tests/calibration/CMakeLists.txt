@@ -5,3 +5,6 @@ stripeslam_add_test(NAME calibration_fit_test
 stripeslam_add_test(NAME camera_calibration_test
   SRCS camera_calibration_test.cc synthetic_board.cc
   LINK_LIBS stripeslam_calibration)
+stripeslam_add_test(NAME laser_calibration_test
+  SRCS laser_calibration_test.cc synthetic_board.cc
+  LINK_LIBS stripeslam_calibration)

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace stripeslam {
+
+// The laser's colour as a hue on the RGB colour hexagon (red 0, green
+// 120, blue 240 degrees); `name` is what laser0/sensor.yaml records.
+struct LaserColor {
+  double hue_deg = 0;
+  std::string name = "red";
+};
+
+// Parses red, green, blue or a hue in degrees; throws InputError("--color").
+LaserColor ParseLaserColor(const std::string& text);
+
+// Per pixel, how strongly its colour leans to the laser's hue: the chroma
+// along the hue minus the chroma across it, clamped at 0 (CV_32F). White,
+// grey and black give 0, so the stripe stands out on both the black and
+// the white squares; a saturated (pinkish) stripe still scores.
+cv::Mat LaserColorResponse(const cv::Mat& bgr, const LaserColor& color);
+
+struct StripePixel {
+  Eigen::Vector2d pixel;  // subpixel centre of the stripe's cross-section
+  double strength = 0;    // peak response
+};
+
+// The stripe's centre line inside `mask` (CV_8U, non-zero = search): the
+// stripe's direction is taken from the bright pixels (any orientation),
+// then each image column (mostly horizontal stripe) or row (mostly
+// vertical) gives at most one subpixel peak, from a Gaussian fit to the
+// three samples around the maximum. Lines whose peak is below
+// max(min_response, 0.25 x the image's strongest) give nothing.
+std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
+                                          const LaserColor& color,
+                                          const cv::Mat& mask,
+                                          double min_response = 12);
+
+}  // namespace stripeslam
