@@ -33,14 +33,14 @@ Palette AddPalette(uint64_t seed, double light_albedo, World* world) {
                            level * rng.Uniform(0.9, 1.05),
                            level * rng.Uniform(0.9, 1.05));
   };
-  Material light = Gray(light_albedo, 0.2, 0.06);
+  Material light = Gray(light_albedo, 0.3, 0.06);
   light.albedo_bgr = tint(light_albedo);
-  Material dark = Gray(0.18, 0.35, 0.04);
+  Material dark = Gray(0.18, 0.4, 0.04);
   dark.albedo_bgr = tint(0.18);
   Palette palette;
   palette.light = world->AddMaterial(light);
   palette.dark = world->AddMaterial(dark);
-  Material floor = Gray(0.3, 0.3, 0.08);
+  Material floor = Gray(0.3, 0.35, 0.08);
   floor.albedo_bgr = Eigen::Vector3d(0.22, 0.28, 0.34) * rng.Uniform(0.9, 1.1);
   world->floor_material() = floor;
   return palette;
@@ -117,7 +117,7 @@ Scene Loop(uint64_t seed) {
   w.AddWall({0.7, 2.35}, {0.7, 0.6}, kWallHeight, p.light);
   // A few landmarks so the corridors are not self-similar.
   w.AddBox({1.6, 0.07}, {0.3, 0.14}, 0, kWallHeight, p.dark);
-  w.AddBox({3.93, 1.9}, {0.14, 0.25}, 0, kWallHeight, p.dark);
+  w.AddBox({3.95, 1.9}, {0.1, 0.25}, 0, kWallHeight, p.dark);
   w.AddBox({2.2, 2.42}, {0.5, 0.14}, 0, kWallHeight, p.light);
   w.AddWall({0.0, 1.2}, {0.2, 1.4}, kWallHeight, p.dark);
   const double x_west = 0.35, x_east = 3.725, y_south = 0.3, y_north = 2.675;

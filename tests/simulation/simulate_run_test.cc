@@ -159,6 +159,63 @@ TEST(SimulateRun, LoggedNoiseMatchesItsConfiguration) {
   EXPECT_LE(std::abs(pitch_bias), DegreesToRadians(1.0));
 }
 
+// The follower drives the whole route (laps included) without touching a
+// wall, at the true speed scale, and comes back past the start.
+TEST(SimulateRun, RobotDrivesTheRouteClearOfTheWalls) {
+  for (const std::string scene_name : {"loop", "rooms", "curve"}) {
+    const std::string root =
+        testing::TemporaryFolder("sim-route-" + scene_name);
+    SimulationOptions options = QuickOptions(scene_name, 0);  // whole route
+    options.width = 16;  // only the motion matters here
+    options.height = 12;
+    options.motion_blur = false;
+    SimulationTruth truth;
+    SimulateRun(options, root + "/run", &truth);
+    const RecordedRun run = ReadRecordedRun(root + "/run", true);
+    const Scene scene = BuiltinScene(scene_name);
+    double closest = std::numeric_limits<double>::infinity();
+    double walked = 0;
+    for (size_t i = 0; i < truth.world_from_base.size(); ++i) {
+      const Eigen::Vector2d p = truth.world_from_base[i].translation();
+      for (const auto& segment : run.walls) {
+        closest = std::min(closest, DistanceToSegment(p, segment));
+      }
+      if (i > 0) {
+        walked += (p - truth.world_from_base[i - 1].translation()).norm();
+      }
+    }
+    EXPECT_GT(closest, 0.12) << scene_name;  // the body is ~0.18 m wide
+    // Commanded distance: v held from each cmd0 row to the next.
+    const TimeSeries& cmd = *run.commands;
+    double commanded = 0;
+    const int64_t last = run.frames.back().timestamp_ns;
+    for (size_t k = 0; k + 1 < cmd.size() && cmd.timestamps_ns[k] < last; ++k) {
+      const int64_t end = std::min(cmd.timestamps_ns[k + 1], last);
+      commanded += cmd.values(static_cast<Eigen::Index>(k), 0) *
+                   (end - cmd.timestamps_ns[k]) * 1e-9;
+    }
+    EXPECT_NEAR(walked / commanded, truth.motion.speed_scale, 0.08)
+        << scene_name;
+    // Route length: closed routes are driven `laps` times.
+    double route = 0;
+    const size_t legs = scene.route.size() - (scene.route_closed ? 0 : 1);
+    for (size_t k = 0; k < legs; ++k) {
+      route +=
+          (scene.route[(k + 1) % scene.route.size()] - scene.route[k]).norm();
+    }
+    if (scene.route_closed) route *= scene.laps;
+    EXPECT_GT(walked, 0.9 * route) << scene_name;
+    EXPECT_LT(walked, 1.15 * route) << scene_name;
+    std::printf(
+        "%s: %zu frames, walked %.2f m of %.2f m, closest wall %.3f m\n",
+        scene_name.c_str(),
+        run.frames.size(),
+        walked,
+        route,
+        closest);
+  }
+}
+
 // Stripe pixels found in the written images, triangulated with the true
 // plane and the true camera pose, lie on the true walls (or the floor).
 TEST(SimulateRun, StripePixelsTriangulateOntoTheTrueWalls) {
