@@ -19,7 +19,6 @@ add_library(stripeslam_backend STATIC
   evaluation/relation_metric.cc
   evaluation/trajectory_lookup.cc
   map/occupancy_grid.cc
-  output/graph_text.cc
   output/map_files.cc
   output/output_writer.cc
   output/point_cloud_file.cc

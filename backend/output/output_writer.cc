@@ -1,11 +1,11 @@
 #include "backend/output/output_writer.h"
 
-#include "backend/output/graph_text.h"
 #include "backend/output/map_files.h"
 #include "backend/output/point_cloud_file.h"
 #include "backend/output/saved_result.h"
 #include "backend/output/trajectory_files.h"
 #include "frontend/io/atomic_file.h"
+#include "frontend/io/pose_graph_file.h"
 
 #include <chrono>
 #include <filesystem>
@@ -155,7 +155,10 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
   if (formats.count("tum")) {
     write("trajectory.tum", FormatTrajectoryTum(result.trajectory));
   }
-  if (formats.count("g2o")) write("graph.g2o", FormatG2o(result.graph));
+  if (formats.count("g2o")) {
+    WriteG2oFile(result.graph, path("graph.g2o"));  // atomic
+    done.files.push_back(path("graph.g2o"));
+  }
   if (formats.count("ply")) {
     bool any_points = false;
     for (const MapScan& scan : result.scans) {
