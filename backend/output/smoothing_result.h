@@ -50,7 +50,9 @@ struct SmoothingResult {
   // calibration.yaml as written (absent for inputs without a camera).
   std::optional<std::string> calibration_yaml;
   // report.json contents (input counts, constraints by kind, costs, solver
-  // summary, timings per stage, peak memory).
+  // summary, timings per stage, peak memory). Optional
+  // "residuals": {kind: [normalized residuals]} (e.g. "odometry",
+  // "point_to_line", "loop_closure") feeds report.html's histograms.
   nlohmann::json report;
 };
 

@@ -1,5 +1,7 @@
 #include "frontend/io/atomic_file.h"
 
+#include "frontend/io/input_error.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +15,12 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
       path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + temporary);
+    // An unwritable or wrong output path is the user's to fix: InputError
+    // (a std::runtime_error) names it and maps to exit code 1.
+    if (!out) {
+      throw InputError(
+          path, 0, "cannot write here (no such folder or not writable)");
+    }
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {
@@ -25,8 +32,10 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   std::filesystem::rename(temporary, path, error);
   if (error) {
     std::remove(temporary.c_str());
-    throw std::runtime_error("cannot rename " + temporary + " to " + path +
-                             ": " + error.message());
+    throw InputError(
+        path,
+        0,
+        "cannot write here: " + error.message() + " (is it a folder?)");
   }
 }
 
@@ -34,8 +43,10 @@ void MakeDirectories(const std::string& path) {
   std::error_code error;
   std::filesystem::create_directories(path, error);
   if (error) {
-    throw std::runtime_error("cannot create folder " + path + ": " +
-                             error.message());
+    throw InputError(
+        path,
+        0,
+        "cannot create this folder: " + error.message() + " (is it a file?)");
   }
 }
 

@@ -20,6 +20,9 @@ YAML::Node LoadYaml(const std::string& path) {
   if (!fs::exists(path)) {
     throw InputError(path, 0, "required file is missing");
   }
+  if (!fs::is_regular_file(path)) {
+    throw InputError(path, 0, "is not a regular file (a folder?)");
+  }
   try {
     YAML::Node node = YAML::LoadFile(path);
     if (!node.IsMap()) throw InputError(path, 1, "expected a YAML mapping");
