@@ -49,7 +49,7 @@ const std::vector<CommandSpec>& Specs() {
        {"scene"},
        true},
       {"export", {"export", "{in}"}, {"result"}},
-      {"evaluate", {"evaluate", "{in}"}, {"result"}},
+      {"evaluate", {"evaluate", "{in}", "--groundtruth", "{in}"}, {"result"}},
   };
   return specs;
 }
@@ -285,7 +285,7 @@ struct RunCorruption {
   std::string label;
   std::string broken_file;  // relative to the run, named in the message
   std::function<void(const std::string& run)> apply;
-  bool structural = true;  // inspect must reject it too (else smooth only)
+  bool structural = true;  // every command must reject it (else smooth only)
 };
 
 std::vector<RunCorruption> RunCorruptions() {
@@ -374,7 +374,8 @@ TEST_F(BadInputTest, BrokenRunFoldersAreRejected) {
     ++commands_run;
     int index = 0;
     for (const RunCorruption& corruption : RunCorruptions()) {
-      if (!corruption.structural && spec.name == "inspect") continue;
+      // Undecodable images are bad frames; only smooth must give up on them.
+      if (!corruption.structural && spec.name != "smooth") continue;
       const std::string run =
           WriteSampleRun(root_ + "/run_" + spec.name + std::to_string(index++));
       corruption.apply(run);
