@@ -24,3 +24,6 @@ stripeslam_add_test(NAME pose_graph_file_test
 stripeslam_add_test(NAME motion_model_test
   SRCS odometry/motion_model_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME stripe_simulation_test
+  SRCS stripe/stripe_simulation_test.cc ../support/sample_run.cc
+  LINK_LIBS stripeslam_simulation stripeslam_frontend)
