@@ -1,5 +1,7 @@
 #include "apps/inspect_input.h"
 
+#include "backend/laser_slam/carmen_summary.h"
+#include "backend/posegraph/pose_graph_summary.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
 
@@ -7,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace stripeslam {
@@ -85,6 +88,40 @@ void InspectRun(const std::string& path, InspectSummary* summary) {
   }
 }
 
+bool FactIs(const InspectSummary& summary,
+            const std::string& name,
+            const std::string& value) {
+  for (const auto& [n, v] : summary.facts) {
+    if (n == name) return v == value;
+  }
+  return false;
+}
+
+bool FactStartsWith(const InspectSummary& summary,
+                    const std::string& name,
+                    const std::string& prefix) {
+  for (const auto& [n, v] : summary.facts) {
+    if (n == name) return v.rfind(prefix, 0) == 0;
+  }
+  return false;
+}
+
+// Pose graphs by extension (.g2o, .graph) or by a first tag of theirs;
+// everything else is read as a CARMEN log, whose reader says clearly when
+// it is not one.
+bool LooksLikePoseGraph(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".g2o" || ext == ".graph") return true;
+  if (ext == ".gz" || ext == ".bz2" || ext == ".clf" || ext == ".log") {
+    return false;
+  }
+  std::ifstream in(path);
+  std::string tag;
+  in >> tag;
+  return tag.rfind("VERTEX", 0) == 0 || tag.rfind("EDGE", 0) == 0 ||
+         tag == "ODOMETRY" || tag == "LANDMARK";
+}
+
 }  // namespace
 
 std::string InspectSummary::ToText() const {
@@ -120,8 +157,22 @@ InspectSummary InspectInput(const std::string& path) {
       InspectRun(path, &summary);
     } else if (!fs::exists(path)) {
       throw InputError(path, 0, "no such file or folder");
+    } else if (LooksLikePoseGraph(path)) {
+      summary.kind = "pose-graph";
+      summary.facts = InspectPoseGraphFile(path);
+      if (FactIs(summary, "vertices", "0") && FactIs(summary, "edges", "0")) {
+        throw InputError(
+            path, 0, "no VERTEX/EDGE lines: not a g2o or TORO graph");
+      }
     } else {
-      throw InputError(path, 0, "unrecognized input type");
+      summary.kind = "carmen-log";
+      summary.facts = InspectCarmenLog(path);
+      if (FactStartsWith(summary, "problems", "no laser messages")) {
+        throw InputError(path,
+                         0,
+                         "no laser messages (FLASER, RLASER, ROBOTLASER1): "
+                         "not a CARMEN log?");
+      }
     }
   } catch (const InputError& e) {
     summary.problems.push_back(e.what());

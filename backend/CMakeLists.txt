@@ -26,7 +26,6 @@ add_library(stripeslam_backend STATIC
   output/text_format.cc
   output/trajectory_files.cc
   report/html_report.cc
-  stripe_slam/motion_source.cc
   stripe_slam/point_associations.cc
   stripe_slam/stripe_slam_options.cc
   stripe_slam/stripe_smoother.cc

@@ -22,7 +22,13 @@ CommandRunner AddInspect(CLI::App* parent) {
   return [input, json]() {
     const InspectSummary summary = InspectInput(*input);
     std::printf("%s", (*json ? summary.ToJson() : summary.ToText()).c_str());
-    return summary.fatal ? kExitBadInput : kExitOk;
+    if (summary.fatal) {
+      for (const auto& problem : summary.problems) {
+        std::fprintf(stderr, "stripeslam: error: %s\n", problem.c_str());
+      }
+      return kExitBadInput;
+    }
+    return kExitOk;
   };
 }
 

@@ -1,10 +1,12 @@
-// stripeslam smooth INPUT --out OUT: smooths a CARMEN laser log (or, once
-// the integrator wires it, a recorded-run folder) and writes every output
-// file of the output contract into OUT.
+// stripeslam smooth INPUT --out OUT: smooths a CARMEN laser log or a
+// recorded-run folder and writes every output file of the output contract
+// (and report.html) into OUT.
 #include "apps/command_registry.h"
 #include "backend/laser_slam/carmen_pipeline.h"
 #include "backend/laser_slam/laser_slam_options.h"
 #include "backend/output/output_writer.h"
+#include "backend/report/html_report.h"
+#include "backend/stripe_slam/stripe_smoother.h"
 #include "frontend/io/carmen_log.h"
 #include "frontend/io/input_error.h"
 
@@ -21,7 +23,53 @@ namespace {
 struct SmoothArgs {
   std::string input, output, config;
   double resolution_meters = 0.05;
+  std::string calibration_mode, range_model, calibration_file, motion_file;
 };
+
+YAML::Node LoadConfigNode(const std::string& config_file) {
+  if (config_file.empty()) return YAML::Node();
+  try {
+    return YAML::LoadFile(config_file);
+  } catch (const YAML::Exception& error) {
+    throw InputError(config_file,
+                     error.mark.line + 1,
+                     std::string("cannot read the YAML: ") + error.msg);
+  }
+}
+
+// A recorded run: the joint stripe smoother.
+int SmoothRun(const SmoothArgs& args, const std::string& config) {
+  const YAML::Node node = LoadConfigNode(config);
+  StripeSmoothingOptions options = LoadStripeSmoothingOptions(
+      node ? node["stripe_slam"] : YAML::Node(), config);
+  if (!args.calibration_mode.empty())
+    options.calibration = args.calibration_mode;
+  if (!args.range_model.empty()) options.range_model = args.range_model;
+  if (!args.calibration_file.empty())
+    options.calibration_file = args.calibration_file;
+  if (!args.motion_file.empty()) options.motion_file = args.motion_file;
+  options.threads = std::max(1, Globals().threads);
+  SmoothingResult result = SmoothRecordedRun(args.input, options);
+  result.report["config"] = config;
+  OutputOptions output_options;
+  output_options.resolution_meters = args.resolution_meters;
+  OutputSummary summary;
+  WriteSmoothingOutputs(result, args.output, output_options, &summary);
+  WriteHtmlReport(result, args.output);
+  if (!Globals().quiet) {
+    const auto& counts = result.report["counts"];
+    std::printf("%s: %zu frames (%d bad), %zu keyframes, %zu loop closures\n",
+                args.input.c_str(),
+                result.trajectory.size(),
+                counts["bad_frames"].get<int>(),
+                counts["keyframes"].get<size_t>(),
+                result.report["constraints"]["loop_closure"].get<size_t>());
+    std::printf("wrote %zu files and report.html into %s\n",
+                summary.files.size(),
+                args.output.c_str());
+  }
+  return kExitOk;
+}
 
 LaserSlamOptions LoadOptions(const std::string& config_file) {
   if (config_file.empty()) return LaserSlamOptions{};
@@ -51,12 +99,9 @@ int RunSmooth(const SmoothArgs& args) {
     std::fprintf(stderr, "smooth: --out must not be INPUT or inside it\n");
     return kExitUsage;
   }
-  if (fs::is_directory(args.input)) {
-    std::fprintf(stderr, "smooth: recorded-run smoothing is not built yet\n");
-    return kExitInternal;
-  }
   const std::string config =
       args.config.empty() ? Globals().config_file : args.config;
+  if (fs::is_directory(args.input)) return SmoothRun(args, config);
   LaserSlamOptions options = LoadOptions(config);
   options.quiet = options.quiet || Globals().quiet;
   options.num_threads = std::max(1, Globals().threads);
@@ -79,6 +124,7 @@ int RunSmooth(const SmoothArgs& args) {
   output_options.max_range_meters = options.max_usable_range_meters;
   OutputSummary summary;
   WriteSmoothingOutputs(result, args.output, output_options, &summary);
+  WriteHtmlReport(result, args.output);
   if (!Globals().quiet) {
     const auto& constraints = result.report["constraints"];
     std::printf("%s: %zu scans, %d keyframes, %d loop closures (%d rejected)\n",
@@ -112,6 +158,22 @@ CommandRunner AddSmooth(CLI::App* parent) {
                   "Occupancy grid cell size [m]")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  sub->add_option("--calibration",
+                  args->calibration_mode,
+                  "Recorded runs: refine (default) or fixed laser plane, "
+                  "camera mount and ground bias")
+      ->check(CLI::IsMember({"refine", "fixed"}));
+  sub->add_option("--range-model",
+                  args->range_model,
+                  "Recorded runs: triangulation (default) or disparity")
+      ->check(CLI::IsMember({"triangulation", "disparity"}));
+  sub->add_option("--calibration-file",
+                  args->calibration_file,
+                  "Recorded runs: stripe-calibration/1 prior (e.g. from "
+                  "calibrate laser)");
+  sub->add_option("--motion",
+                  args->motion_file,
+                  "Recorded runs: motion.yaml from calibrate motion");
   return [args]() { return RunSmooth(*args); };
 }
 

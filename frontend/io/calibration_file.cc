@@ -225,7 +225,10 @@ YAML::Node Prior(const YAML::Node& section) {
     const YAML::Node prior = section["prior"];
     if (prior) return prior;
   }
-  return YAML::Node(YAML::NodeType::Undefined);
+  // A failed lookup on a const node is the one node that reliably tests
+  // false (a Node built as NodeType::Undefined does not on every yaml-cpp).
+  static const YAML::Node kEmptyMap(YAML::NodeType::Map);
+  return kEmptyMap["prior"];
 }
 
 }  // namespace

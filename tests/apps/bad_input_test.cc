@@ -126,7 +126,9 @@ std::vector<std::string> Arguments(const CommandSpec& spec,
 class BadInputTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = TemporaryFolder("bad_input_test");
+    root_ = TemporaryFolder(
+        std::string("bad_input_test-") +
+        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     const std::vector<std::string> listed = ListedSubcommands();
     listed_.insert(listed.begin(), listed.end());
   }

@@ -9,7 +9,11 @@ namespace {
 
 class ConfigCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override { folder_ = TemporaryFolder("config_command_test"); }
+  void SetUp() override {
+    folder_ = TemporaryFolder(
+        std::string("config_command_test-") +
+        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = folder_ + "/" + name;
     WriteFile(path, text);

@@ -15,11 +15,11 @@ stripeslam_add_test(NAME range_model_test
 stripeslam_add_test(NAME stripe_detector_test
   SRCS stripe/stripe_detector_test.cc stripe/synthetic_stripe.cc
   LINK_LIBS stripeslam_frontend)
-stripeslam_add_test(NAME calibration_file_test
-  SRCS io/calibration_file_test.cc ../support/sample_run.cc
-  LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME pose_graph_file_test
   SRCS io/pose_graph_file_test.cc
+  LINK_LIBS stripeslam_frontend)
+stripeslam_add_test(NAME calibration_file_test
+  SRCS io/calibration_file_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME motion_model_test
   SRCS odometry/motion_model_test.cc ../support/sample_run.cc

@@ -1,0 +1,125 @@
+#include "backend/stripe_slam/stripe_slam_options.h"
+
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "frontend/io/input_error.h"
+
+namespace stripeslam {
+namespace {
+
+// One table of every option: name -> (read, write), so loading and the
+// defaults listing cannot drift apart.
+struct Field {
+  std::function<void(StripeSmoothingOptions*, const YAML::Node&)> read;
+  std::function<std::string(const StripeSmoothingOptions&)> write;
+};
+
+template <typename T>
+Field MakeField(T StripeSmoothingOptions::*member) {
+  return {[member](StripeSmoothingOptions* o, const YAML::Node& n) {
+            o->*member = n.as<T>();
+          },
+          [member](const StripeSmoothingOptions& o) {
+            std::ostringstream s;
+            if constexpr (std::is_same_v<T, bool>) {
+              s << (o.*member ? "true" : "false");
+            } else if constexpr (std::is_same_v<T, std::string>) {
+              s << "\"" << o.*member << "\"";
+            } else {
+              s << o.*member;
+            }
+            return s.str();
+          }};
+}
+
+const std::map<std::string, Field>& Fields() {
+  using O = StripeSmoothingOptions;
+  static const std::map<std::string, Field> fields = {
+      {"calibration", MakeField(&O::calibration)},
+      {"range_model", MakeField(&O::range_model)},
+      {"calibration_file", MakeField(&O::calibration_file)},
+      {"motion_file", MakeField(&O::motion_file)},
+      {"table_file", MakeField(&O::table_file)},
+      {"column_stride", MakeField(&O::column_stride)},
+      {"min_quality", MakeField(&O::min_quality)},
+      {"max_range_m", MakeField(&O::max_range_m)},
+      {"submap_seconds", MakeField(&O::submap_seconds)},
+      {"em_iterations", MakeField(&O::em_iterations)},
+      {"association_radius_start_m", MakeField(&O::association_radius_start_m)},
+      {"association_radius_end_m", MakeField(&O::association_radius_end_m)},
+      {"normal_radius_m", MakeField(&O::normal_radius_m)},
+      {"min_pan_separation_rad", MakeField(&O::min_pan_separation_rad)},
+      {"model_sigma_m", MakeField(&O::model_sigma_m)},
+      {"floor_sigma_m", MakeField(&O::floor_sigma_m)},
+      {"robust_scale", MakeField(&O::robust_scale)},
+      {"max_points_per_submap", MakeField(&O::max_points_per_submap)},
+      {"loop_closure", MakeField(&O::loop_closure)},
+      {"loop_search_radius_m", MakeField(&O::loop_search_radius_m)},
+      {"loop_search_angle_rad", MakeField(&O::loop_search_angle_rad)},
+      {"loop_min_score", MakeField(&O::loop_min_score)},
+      {"loop_min_separation_s", MakeField(&O::loop_min_separation_s)},
+      {"prior_plane_tilt_rad", MakeField(&O::prior_plane_tilt_rad)},
+      {"prior_plane_offset_m", MakeField(&O::prior_plane_offset_m)},
+      {"prior_mount_rotation_rad", MakeField(&O::prior_mount_rotation_rad)},
+      {"refine_mount_translation", MakeField(&O::refine_mount_translation)},
+      {"prior_mount_translation_m", MakeField(&O::prior_mount_translation_m)},
+      {"prior_ground_height_m", MakeField(&O::prior_ground_height_m)},
+      {"prior_ground_angle_rad", MakeField(&O::prior_ground_angle_rad)},
+      {"prior_odometry_scale", MakeField(&O::prior_odometry_scale)},
+      {"prior_heading_drift_rad_per_m",
+       MakeField(&O::prior_heading_drift_rad_per_m)},
+      {"prior_yaw_gain", MakeField(&O::prior_yaw_gain)},
+      {"max_solver_iterations", MakeField(&O::max_solver_iterations)},
+  };
+  return fields;
+}
+
+}  // namespace
+
+StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
+                                                  const std::string& path) {
+  StripeSmoothingOptions options;
+  if (!node) return options;
+  if (!node.IsMap()) {
+    throw InputError(path, node.Mark().line + 1,
+                     "'stripe_slam' must be a mapping of option: value");
+  }
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const auto it = Fields().find(key);
+    if (it == Fields().end()) {
+      throw InputError(path, item.first.Mark().line + 1,
+                       "unknown option 'stripe_slam." + key +
+                           "' (see stripeslam config --defaults)");
+    }
+    try {
+      it->second.read(&options, item.second);
+    } catch (const YAML::Exception&) {
+      throw InputError(path, item.second.Mark().line + 1,
+                       "option 'stripe_slam." + key + "' has the wrong type");
+    }
+  }
+  if (options.calibration != "refine" && options.calibration != "fixed") {
+    throw InputError(path, 0, "stripe_slam.calibration must be refine|fixed");
+  }
+  if (options.column_stride < 1 || options.submap_seconds <= 0 ||
+      options.em_iterations < 1) {
+    throw InputError(path, 0,
+                     "stripe_slam: column_stride, submap_seconds and "
+                     "em_iterations must be positive");
+  }
+  return options;
+}
+
+std::string StripeSmoothingDefaultsYaml() {
+  const StripeSmoothingOptions defaults;
+  std::string text = "stripe_slam:\n";
+  for (const auto& [name, field] : Fields()) {
+    text += "  " + name + ": " + field.write(defaults) + "\n";
+  }
+  return text;
+}
+
+}  // namespace stripeslam

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+namespace stripeslam {
+
+// Options of the joint smoother for stripe runs. Every default is listed by
+// `stripeslam config --defaults` and documented in docs/config.md.
+struct StripeSmoothingOptions {
+  // "refine": the laser plane, camera-mount rotation and ground bias are
+  // variables with priors; "fixed": they stay at the nominal values.
+  std::string calibration = "refine";
+  std::string range_model = "triangulation";  // or "disparity"
+  std::string calibration_file;  // stripe-calibration/1 prior override
+  std::string motion_file;       // motion.yaml from `calibrate motion`
+  std::string table_file;        // table.yaml for the disparity model
+
+  // Front end.
+  int column_stride = 2;         // use every n-th detected column
+  double min_quality = 0.2;      // detections below are dropped
+  double max_range_m = 1.2;      // points farther from the camera dropped
+
+  // Submaps: frames of one stretch of time share a keyframe pose; short-term
+  // odometry places the frames inside it.
+  double submap_seconds = 2.0;
+
+  // EM rounds of re-association and re-solving, and the association radius
+  // schedule (linear from start to end).
+  int em_iterations = 6;
+  double association_radius_start_m = 0.10;
+  double association_radius_end_m = 0.03;
+  double normal_radius_m = 0.06;    // neighbourhood for a local wall line
+  double min_pan_separation_rad = 0.15;  // same-submap pairs need this much
+  double model_sigma_m = 0.003;     // floor of every point residual's sigma
+  double floor_sigma_m = 0.002;     // floor-hit height sigma
+  double robust_scale = 2.0;        // Cauchy loss scale, in sigmas
+  int max_points_per_submap = 1500;
+
+  // Loop closures by correlative matching of submaps.
+  bool loop_closure = true;
+  double loop_search_radius_m = 1.0;
+  double loop_search_angle_rad = 0.35;
+  double loop_min_score = 0.55;
+  double loop_min_separation_s = 20.0;  // in time, to be a loop at all
+
+  // Priors (1 sigma) around the nominal calibration.
+  double prior_plane_tilt_rad = 0.06;   // ~3.4 deg
+  double prior_plane_offset_m = 0.005;
+  double prior_mount_rotation_rad = 0.02;
+  bool refine_mount_translation = false;
+  double prior_mount_translation_m = 0.002;
+  double prior_ground_height_m = 0.01;
+  double prior_ground_angle_rad = 0.03;
+  double prior_odometry_scale = 0.05;       // relative
+  double prior_heading_drift_rad_per_m = 0.05;
+  double prior_yaw_gain = 0.05;  // relative error of commanded turn rates
+
+  int max_solver_iterations = 50;
+  int threads = 1;
+};
+
+// Reads the `stripe_slam:` section of a config file over the defaults;
+// unknown keys are errors (they are typos).
+StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
+                                                  const std::string& path);
+
+// The defaults as YAML, for `stripeslam config --defaults`.
+std::string StripeSmoothingDefaultsYaml();
+
+}  // namespace stripeslam

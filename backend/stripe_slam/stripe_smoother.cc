@@ -1,0 +1,784 @@
+#include "backend/stripe_slam/stripe_smoother.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
+#include <sys/resource.h>
+
+#include "backend/scan_matching/scan_matcher.h"
+#include "backend/solver/solver_choice.h"
+#include "backend/stripe_slam/point_associations.h"
+#include "backend/stripe_slam/stripe_residuals.h"
+#include "frontend/io/calibration_file.h"
+#include "frontend/io/input_error.h"
+#include "frontend/io/recorded_run.h"
+#include "frontend/odometry/odometry_motion_model.h"
+#include "frontend/range/triangulation_range_model.h"
+#include "frontend/stripe/stripe_detector.h"
+#include "frontend/util/progress.h"
+
+namespace stripeslam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A processed camera frame.
+struct FrameRecord {
+  int64_t timestamp_ns = 0;
+  std::vector<double> joints;
+  BodyAttitude<double> ground;
+  double pan_radians = 0;
+  int submap = -1;
+  std::vector<int> observations;
+};
+
+// Frames of one stretch of time sharing a keyframe (anchor) pose.
+struct Submap {
+  int anchor_frame = 0;
+  std::vector<int> frames;
+};
+
+// The variables of the problem.
+struct Variables {
+  std::vector<std::array<double, 3>> poses;  // world_from_anchor per submap
+  std::array<double, kLaserDeltaSize> laser{0, 0, 0};
+  std::array<double, kMountSize> mount{0, 0, 0, 0, 0, 0};
+  std::array<double, kGroundBiasSize> ground{0, 0, 0};
+  std::array<double, 3> odometry{1.0, 0.0, 0.0};  // scale, drift, yaw gain
+};
+
+struct LoopClosure {
+  int a = 0, b = 0;  // submaps, a older
+  SE2d a_from_b;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  double score = 0;
+};
+
+SE2d PoseOf(const std::array<double, 3>& p) { return SE2d(p[0], p[1], p[2]); }
+
+Eigen::Matrix3d UpperSqrtInformation(const Eigen::Matrix3d& information) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (information + information.transpose()));
+  return llt.matrixU();  // SᵀS = Ω
+}
+
+class StripeSmoother {
+ public:
+  StripeSmoother(const std::string& folder,
+                 const StripeSmoothingOptions& options)
+      : options_(options) {
+    const auto start = Clock::now();
+    run_ = ReadRecordedRun(folder);
+    geometry_.chain = run_.config.chain;
+    geometry_.laser = LaserPlaneParameterization(run_.laser.plane);
+    geometry_.laser_frame = run_.laser.frame;
+    if (!options_.calibration_file.empty()) {
+      prior_file_ = ReadCalibrationFile(options_.calibration_file);
+      const StripeCalibrationState state =
+          CalibrationStateOf(geometry_, prior_file_->values);
+      prior_.laser = state.laser_delta;
+      prior_.mount = state.mount;
+      prior_.ground = state.ground_bias;
+    }
+    motion_ = MakeMotionModel(run_, options_.motion_file);
+    stage_seconds_["read"] = SecondsSince(start);
+  }
+
+  SmoothingResult Run() {
+    auto start = Clock::now();
+    ExtractObservations();
+    stage_seconds_["frontend"] = SecondsSince(start);
+    if (frames_.empty()) {
+      throw InputError(run_.path, 0,
+                       "no usable frame: all " +
+                           std::to_string(run_.frames.size()) +
+                           " images are missing or undecodable");
+    }
+    BuildSubmaps();
+    InitializeVariables();
+    start = Clock::now();
+    Optimize();
+    stage_seconds_["optimize"] = SecondsSince(start);
+    start = Clock::now();
+    ComputeCovariance();
+    stage_seconds_["covariance"] = SecondsSince(start);
+    return MakeResult();
+  }
+
+ private:
+  bool Refining() const { return options_.calibration == "refine" &&
+                                 options_.range_model == "triangulation"; }
+
+  void ExtractObservations() {
+    StripeDetectorOptions detector_options;
+    detector_options.color = LaserColor::Parse(run_.laser.color);
+    const StripeDetector detector(detector_options);
+    RangeModelOptions range_options;
+    range_options.max_range_m = options_.max_range_m;
+    std::unique_ptr<RangeModel> model;
+    StripeCalibrationState state;
+    state.laser_delta = prior_.laser;
+    state.mount = prior_.mount;
+    state.ground_bias = prior_.ground;
+    if (options_.range_model == "triangulation") {
+      model = std::make_unique<TriangulationRangeModel>(
+          run_.camera.camera, geometry_, state, range_options);
+    } else {
+      model = MakeRangeModel(options_.range_model, run_,
+                             prior_file_ ? &prior_file_->values : nullptr,
+                             range_options, options_.table_file);
+    }
+    const int pan_index = run_.config.chain.JointIndex("head_pan");
+    Progress progress("front end", run_.frames.size());
+    StripeDetections detections;
+    for (size_t i = 0; i < run_.frames.size(); ++i) {
+      progress.Update(i);
+      std::string why;
+      const auto image = LoadFrameImage(run_, i, &why);
+      if (image && (image->cols != run_.camera.camera.width ||
+                    image->rows != run_.camera.camera.height)) {
+        why = run_.ImagePath(i) + ": image size differs from cam0/sensor.yaml";
+      }
+      if (!image || !why.empty()) {
+        ++bad_frames_;
+        if (bad_frame_reasons_.size() < 10) bad_frame_reasons_.push_back(why);
+        continue;
+      }
+      FrameRecord frame;
+      frame.timestamp_ns = run_.frames[i].timestamp_ns;
+      frame.joints = run_.JointsAt(frame.timestamp_ns);
+      frame.ground = run_.GroundAt(frame.timestamp_ns);
+      frame.pan_radians = pan_index >= 0 ? frame.joints[pan_index] : 0.0;
+      detector.Detect(*image, &detections);
+      const int frame_index = static_cast<int>(frames_.size());
+      int kept = 0;
+      for (const StripeDetection& d : detections.detections) {
+        if (d.quality < options_.min_quality) continue;
+        RangeMeasurement m;
+        if (!model->Measure(frame.joints, frame.ground,
+                            Eigen::Vector2d(d.u, d.v), &m)) {
+          continue;
+        }
+        StripeObservation obs;
+        obs.ray_in_cam = m.ray_in_cam;
+        obs.ground = frame.ground;
+        obs.covariance = m.covariance;
+        obs.floor_hit = m.floor_hit;
+        obs.frame = frame_index;
+        obs.pan_radians = frame.pan_radians;
+        if (options_.range_model != "triangulation") {
+          obs.use_fixed_point = true;
+          obs.fixed_point_in_base =
+              Eigen::Vector3d(m.xy_in_base.x(), m.xy_in_base.y(), m.z_in_base);
+        }
+        // Every detection is kept for the map; every n-th one enters the
+        // problem.
+        in_problem_.push_back(kept++ % options_.column_stride == 0);
+        frame.observations.push_back(static_cast<int>(observations_.size()));
+        observations_.push_back(obs);
+        ++detected_points_;
+      }
+      frames_.push_back(std::move(frame));
+    }
+    progress.Finish();
+    // The frames vector no longer moves: point observations at its joints.
+    for (StripeObservation& obs : observations_) {
+      obs.joints = frames_[obs.frame].joints.data();
+    }
+  }
+
+  void BuildSubmaps() {
+    const int64_t span_ns =
+        static_cast<int64_t>(options_.submap_seconds * 1e9);
+    for (size_t i = 0; i < frames_.size(); ++i) {
+      if (submaps_.empty() ||
+          frames_[i].timestamp_ns -
+                  frames_[submaps_.back().frames.front()].timestamp_ns >=
+              span_ns) {
+        submaps_.emplace_back();
+      }
+      submaps_.back().frames.push_back(static_cast<int>(i));
+      frames_[i].submap = static_cast<int>(submaps_.size()) - 1;
+    }
+    for (Submap& submap : submaps_) {
+      submap.anchor_frame = submap.frames[submap.frames.size() / 2];
+      const int64_t anchor_time = frames_[submap.anchor_frame].timestamp_ns;
+      for (int f : submap.frames) {
+        const SE2d anchor_from_frame =
+            motion_->MotionBetween(anchor_time, frames_[f].timestamp_ns).mean;
+        for (int o : frames_[f].observations) {
+          observations_[o].anchor_from_frame = anchor_from_frame;
+          observations_[o].submap = frames_[f].submap;
+        }
+        anchor_from_frame_.push_back(anchor_from_frame);
+      }
+    }
+  }
+
+  void InitializeVariables() {
+    variables_.laser = prior_.laser;
+    variables_.mount = prior_.mount;
+    variables_.ground = prior_.ground;
+    variables_.poses.resize(submaps_.size());
+    SE2d world_from_anchor;
+    for (size_t k = 0; k < submaps_.size(); ++k) {
+      if (k > 0) {
+        const RelativeMotion step = motion_->MotionBetween(AnchorTime(k - 1), AnchorTime(k));
+        world_from_anchor = world_from_anchor * step.mean;
+        odometry_steps_.push_back(step);
+      }
+      variables_.poses[k] = {world_from_anchor.x, world_from_anchor.y,
+                             world_from_anchor.theta};
+    }
+    initial_poses_ = variables_.poses;
+  }
+
+  int64_t AnchorTime(size_t k) const {
+    return frames_[submaps_[k].anchor_frame].timestamp_ns;
+  }
+
+  // Points of every observation in world at the current variables; false
+  // where the ray misses the plane.
+  void ProjectAll(std::vector<Eigen::Vector2d>* points,
+                  std::vector<bool>* valid, std::vector<double>* heights) const {
+    points->assign(observations_.size(), Eigen::Vector2d::Zero());
+    valid->assign(observations_.size(), false);
+    heights->assign(observations_.size(), 0.0);
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      const StripeObservation& obs = observations_[i];
+      Eigen::Vector3d in_base;
+      if (!ObservationPointInBase(geometry_, obs, variables_.laser.data(),
+                                  variables_.mount.data(),
+                                  variables_.ground.data(), &in_base)) {
+        continue;
+      }
+      Eigen::Vector2d in_world;
+      ObservationPointInWorld(geometry_, obs, variables_.poses[obs.submap].data(),
+                              variables_.laser.data(), variables_.mount.data(),
+                              variables_.ground.data(),
+                              variables_.odometry.data(), &in_world);
+      (*points)[i] = in_world;
+      (*valid)[i] = true;
+      (*heights)[i] = in_base.z();
+    }
+  }
+
+  void FindLoopClosures(const std::vector<Eigen::Vector2d>& points,
+                        const std::vector<bool>& usable) {
+    loop_closures_.clear();
+    const int64_t min_separation_ns =
+        static_cast<int64_t>(options_.loop_min_separation_s * 1e9);
+    // Points of each submap in its anchor frame.
+    std::vector<WeightedPoints2D> local(submaps_.size());
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      if (!usable[i]) continue;
+      const int s = observations_[i].submap;
+      local[s].push_back({PoseOf(variables_.poses[s]).inverse() * points[i], 1.0});
+    }
+    ScanMatcherOptions matcher;
+    matcher.correlative.linear_window_meters = options_.loop_search_radius_m;
+    matcher.correlative.angular_window_radians = options_.loop_search_angle_rad;
+    matcher.min_score = options_.loop_min_score;
+    LikelihoodGridOptions grid_options;
+    grid_options.resolution_meters = 0.02;
+    grid_options.sigma_meters = 0.03;
+    for (size_t b = 0; b < submaps_.size(); ++b) {
+      if (local[b].size() < 30) continue;
+      const SE2d world_from_b = PoseOf(variables_.poses[b]);
+      // The older submap nearest in the current estimate, far enough in time.
+      int best = -1;
+      double best_distance = options_.loop_search_radius_m + 0.5;
+      for (size_t a = 0; a < b; ++a) {
+        if (AnchorTime(b) - AnchorTime(a) < min_separation_ns) continue;
+        const double distance =
+            (PoseOf(variables_.poses[a]).translation() - world_from_b.translation()).norm();
+        if (distance < best_distance && local[a].size() >= 30) {
+          best_distance = distance;
+          best = static_cast<int>(a);
+        }
+      }
+      if (best < 0) continue;
+      // The map: the older submap and its neighbours, in its anchor frame.
+      const SE2d a_from_world = PoseOf(variables_.poses[best]).inverse();
+      WeightedPoints2D map_points;
+      for (int n = std::max(0, best - 1);
+           n <= std::min<int>(static_cast<int>(submaps_.size()) - 1, best + 1);
+           ++n) {
+        if (static_cast<size_t>(n) >= b) continue;
+        const SE2d a_from_n = a_from_world * PoseOf(variables_.poses[n]);
+        for (const auto& p : local[n]) map_points.push_back({a_from_n * p.point, 1.0});
+      }
+      const LikelihoodGrid grid(map_points, grid_options);
+      const SE2d a_from_b_guess = a_from_world * world_from_b;
+      const ScanMatchResult match =
+          MatchScan(grid, local[b], a_from_b_guess, matcher);
+      if (!match.success || match.score < options_.loop_min_score) continue;
+      LoopClosure closure;
+      closure.a = best;
+      closure.b = static_cast<int>(b);
+      closure.a_from_b = match.map_from_scan;
+      closure.information = match.information;
+      closure.score = match.score;
+      loop_closures_.push_back(closure);
+    }
+  }
+
+  void Optimize() {
+    const int rounds = options_.em_iterations;
+    Progress progress("smoothing", rounds);
+    for (int round = 0; round < rounds; ++round) {
+      progress.Update(round);
+      const double w = rounds > 1 ? static_cast<double>(round) / (rounds - 1) : 1.0;
+      AssociationOptions association;
+      association.radius_m = (1 - w) * options_.association_radius_start_m +
+                             w * options_.association_radius_end_m;
+      association.normal_radius_m = options_.normal_radius_m;
+      association.min_pan_separation_rad = options_.min_pan_separation_rad;
+      association.model_sigma_m = options_.model_sigma_m;
+
+      std::vector<Eigen::Vector2d> points;
+      std::vector<bool> valid;
+      std::vector<double> heights;
+      ProjectAll(&points, &valid, &heights);
+      std::vector<bool> wall(observations_.size(), false);
+      std::vector<bool> floor(observations_.size(), false);
+      for (size_t i = 0; i < observations_.size(); ++i) {
+        if (!valid[i]) continue;
+        const bool is_floor = std::abs(heights[i]) < 0.015;
+        floor[i] = is_floor && in_problem_[i];
+        wall[i] = !is_floor && in_problem_[i];
+      }
+      if (options_.loop_closure && round == 1) FindLoopClosures(points, wall);
+      const std::vector<PointAssociation> associations =
+          AssociatePoints(observations_, points, wall, association);
+      SolveRound(associations, floor);
+      last_associations_ = associations.size();
+      last_floor_hits_ = std::count(floor.begin(), floor.end(), true);
+    }
+    progress.Finish();
+  }
+
+  void SolveRound(const std::vector<PointAssociation>& associations,
+                  const std::vector<bool>& floor) {
+    ceres::Problem::Options problem_options;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    double* laser = variables_.laser.data();
+    double* mount = variables_.mount.data();
+    double* ground = variables_.ground.data();
+    double* odometry = variables_.odometry.data();
+    problem.AddParameterBlock(laser, 3);
+    problem.AddParameterBlock(mount, 6);
+    problem.AddParameterBlock(ground, 3);
+    problem.AddParameterBlock(odometry, 3);
+    for (auto& pose : variables_.poses) problem.AddParameterBlock(pose.data(), 3);
+    problem.SetParameterBlockConstant(variables_.poses[0].data());
+
+    // Odometry between consecutive anchors (Gaussian: odometry is not where
+    // outliers come from).
+    for (size_t k = 0; k + 1 < submaps_.size(); ++k) {
+      const RelativeMotion& step = odometry_steps_[k];
+      const Eigen::Matrix3d information =
+          (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
+      problem.AddResidualBlock(
+          OdometryResidual::Create(step.mean, step.mean.translation().norm(),
+                                   UpperSqrtInformation(information)),
+          nullptr, variables_.poses[k].data(), variables_.poses[k + 1].data(),
+          odometry);
+    }
+    // Loop closures: robust.
+    ceres::CauchyLoss loop_loss(1.0);
+    for (const LoopClosure& closure : loop_closures_) {
+      problem.AddResidualBlock(
+          RelativePoseResidual::Create(closure.a_from_b,
+                                       UpperSqrtInformation(closure.information)),
+          &loop_loss, variables_.poses[closure.a].data(),
+          variables_.poses[closure.b].data());
+    }
+    // Point-to-line associations: robust.
+    ceres::CauchyLoss point_loss(options_.robust_scale);
+    for (const PointAssociation& a : associations) {
+      const StripeObservation* oa = &observations_[a.a];
+      const StripeObservation* ob = &observations_[a.b];
+      if (oa->submap == ob->submap) {
+        problem.AddResidualBlock(
+            SameSubmapPointToLineResidual::Create(&geometry_, oa, ob, a.normal,
+                                                  a.sigma_m),
+            &point_loss, variables_.poses[oa->submap].data(), laser, mount,
+            ground, odometry);
+      } else {
+        problem.AddResidualBlock(
+            PointToLineResidual::Create(&geometry_, oa, ob, a.normal, a.sigma_m),
+            &point_loss, variables_.poses[oa->submap].data(),
+            variables_.poses[ob->submap].data(), laser, mount, ground,
+            odometry);
+      }
+    }
+    // Floor hits: the metric anchor.
+    if (Refining()) {
+      for (size_t i = 0; i < observations_.size(); ++i) {
+        if (!floor[i]) continue;
+        problem.AddResidualBlock(
+            FloorHitResidual::Create(&geometry_, &observations_[i],
+                                     options_.floor_sigma_m),
+            &point_loss, laser, mount, ground);
+      }
+    }
+    AddPriors(&problem);
+    BoundToPriors(&problem);
+    if (!Refining()) {
+      problem.SetParameterBlockConstant(laser);
+      problem.SetParameterBlockConstant(mount);
+      problem.SetParameterBlockConstant(ground);
+    } else if (!options_.refine_mount_translation) {
+      problem.SetManifold(mount, new ceres::SubsetManifold(6, {3, 4, 5}));
+    }
+    ceres::Solver::Options solver = DefaultSolverOptions(options_.threads);
+    solver.max_num_iterations = options_.max_solver_iterations;
+    solver.function_tolerance = 1e-8;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem, &summary);
+    last_summary_ = summary.BriefReport();
+    iterations_ += static_cast<int>(summary.iterations.size());
+    if (first_cost_ < 0) first_cost_ = summary.initial_cost;
+    final_cost_ = summary.final_cost;
+    termination_ = ceres::TerminationTypeToString(summary.termination_type);
+  }
+
+  // Keeps every calibration and odometry parameter within three prior
+  // sigmas: without a metric anchor (no floor hits) shrinking the plane
+  // offset and the odometry scale together would shrink every point
+  // residual, and the many point residuals would outvote the priors.
+  void BoundToPriors(ceres::Problem* problem) {
+    const StripeSmoothingOptions& o = options_;
+    const auto bound = [&](double* block, const double* mean, int i, double sigma) {
+      problem->SetParameterLowerBound(block, i, mean[i] - 3 * sigma);
+      problem->SetParameterUpperBound(block, i, mean[i] + 3 * sigma);
+    };
+    for (int i = 0; i < 2; ++i) bound(variables_.laser.data(), prior_.laser.data(), i, o.prior_plane_tilt_rad);
+    bound(variables_.laser.data(), prior_.laser.data(), 2, o.prior_plane_offset_m);
+    for (int i = 0; i < 3; ++i) bound(variables_.mount.data(), prior_.mount.data(), i, o.prior_mount_rotation_rad);
+    bound(variables_.ground.data(), prior_.ground.data(), 0, o.prior_ground_height_m);
+    for (int i = 1; i < 3; ++i) bound(variables_.ground.data(), prior_.ground.data(), i, o.prior_ground_angle_rad);
+    const double odometry_mean[3] = {1.0, 0.0, 0.0};
+    bound(variables_.odometry.data(), odometry_mean, 0, o.prior_odometry_scale);
+    bound(variables_.odometry.data(), odometry_mean, 1, o.prior_heading_drift_rad_per_m);
+    bound(variables_.odometry.data(), odometry_mean, 2, o.prior_yaw_gain);
+  }
+
+  void AddPriors(ceres::Problem* problem) {
+    const auto add_prior = [&](double* block, const double* mean,
+                               const std::vector<double>& sigmas) {
+      const int n = static_cast<int>(sigmas.size());
+      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+      Eigen::VectorXd b(n);
+      for (int i = 0; i < n; ++i) {
+        a(i, i) = 1.0 / sigmas[i];
+        b(i) = mean[i];
+      }
+      problem->AddResidualBlock(new ceres::NormalPrior(a, b), nullptr, block);
+    };
+    const StripeSmoothingOptions& o = options_;
+    add_prior(variables_.laser.data(), prior_.laser.data(),
+              {o.prior_plane_tilt_rad, o.prior_plane_tilt_rad,
+               o.prior_plane_offset_m});
+    add_prior(variables_.mount.data(), prior_.mount.data(),
+              {o.prior_mount_rotation_rad, o.prior_mount_rotation_rad,
+               o.prior_mount_rotation_rad, o.prior_mount_translation_m,
+               o.prior_mount_translation_m, o.prior_mount_translation_m});
+    add_prior(variables_.ground.data(), prior_.ground.data(),
+              {o.prior_ground_height_m, o.prior_ground_angle_rad,
+               o.prior_ground_angle_rad});
+    const double odometry_mean[3] = {1.0, 0.0, 0.0};
+    add_prior(variables_.odometry.data(), odometry_mean,
+              {o.prior_odometry_scale, o.prior_heading_drift_rad_per_m,
+               o.prior_yaw_gain});
+  }
+
+  // Standard deviations of the calibration from the final problem (the
+  // inverse Hessian at the optimum); a parameter is constrained by the data
+  // when its posterior sigma is well below its prior sigma.
+  void ComputeCovariance() {
+    if (!Refining()) return;
+    std::vector<Eigen::Vector2d> points;
+    std::vector<bool> valid;
+    std::vector<double> heights;
+    ProjectAll(&points, &valid, &heights);
+    // Rebuild the last round's problem for its Hessian.
+    std::vector<bool> wall(observations_.size(), false), floor(observations_.size(), false);
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      if (!valid[i] || !in_problem_[i]) continue;
+      (std::abs(heights[i]) < 0.015 ? floor : wall)[i] = true;
+    }
+    AssociationOptions association;
+    association.radius_m = options_.association_radius_end_m;
+    association.normal_radius_m = options_.normal_radius_m;
+    association.min_pan_separation_rad = options_.min_pan_separation_rad;
+    association.model_sigma_m = options_.model_sigma_m;
+    const auto associations = AssociatePoints(observations_, points, wall, association);
+
+    ceres::Problem problem;
+    double* laser = variables_.laser.data();
+    double* mount = variables_.mount.data();
+    double* ground = variables_.ground.data();
+    // Calibration-only Hessian: poses held at the optimum. This slightly
+    // understates the uncertainty but keeps the covariance small and fast.
+    for (auto& pose : variables_.poses) {
+      problem.AddParameterBlock(pose.data(), 3);
+      problem.SetParameterBlockConstant(pose.data());
+    }
+    problem.AddParameterBlock(variables_.odometry.data(), 3);
+    problem.SetParameterBlockConstant(variables_.odometry.data());
+    for (const PointAssociation& a : associations) {
+      const StripeObservation* oa = &observations_[a.a];
+      const StripeObservation* ob = &observations_[a.b];
+      if (oa->submap == ob->submap) {
+        problem.AddResidualBlock(
+            SameSubmapPointToLineResidual::Create(&geometry_, oa, ob, a.normal, a.sigma_m),
+            nullptr, variables_.poses[oa->submap].data(), laser, mount, ground,
+            variables_.odometry.data());
+      } else {
+        problem.AddResidualBlock(
+            PointToLineResidual::Create(&geometry_, oa, ob, a.normal, a.sigma_m),
+            nullptr, variables_.poses[oa->submap].data(),
+            variables_.poses[ob->submap].data(), laser, mount, ground,
+            variables_.odometry.data());
+      }
+    }
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      if (!floor[i]) continue;
+      problem.AddResidualBlock(
+          FloorHitResidual::Create(&geometry_, &observations_[i], options_.floor_sigma_m),
+          nullptr, laser, mount, ground);
+    }
+    AddPriors(&problem);
+    ceres::Covariance::Options covariance_options;
+    covariance_options.algorithm_type = ceres::DENSE_SVD;
+    covariance_options.null_space_rank = -1;
+    ceres::Covariance covariance(covariance_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {
+        {laser, laser}, {mount, mount}, {ground, ground}};
+    if (!covariance.Compute(blocks, &problem)) return;
+    Eigen::Matrix3d laser_cov, ground_cov;
+    Eigen::Matrix<double, 6, 6> mount_cov;
+    covariance.GetCovarianceBlock(laser, laser, laser_cov.data());
+    covariance.GetCovarianceBlock(mount, mount, mount_cov.data());
+    covariance.GetCovarianceBlock(ground, ground, ground_cov.data());
+    laser_std_ = laser_cov.diagonal().cwiseMax(0).cwiseSqrt();
+    mount_std_ = mount_cov.diagonal().cwiseMax(0).cwiseSqrt();
+    ground_std_ = ground_cov.diagonal().cwiseMax(0).cwiseSqrt();
+  }
+
+  CalibrationValues ValuesOf(const Variables& v) const {
+    CalibrationValues values;
+    values.laser_frame = run_.laser.frame;
+    values.laser_plane = geometry_.laser.Apply(v.laser.data());
+    values.camera_mount_rpy = Eigen::Vector3d(v.mount[0], v.mount[1], v.mount[2]);
+    values.camera_mount_xyz = Eigen::Vector3d(v.mount[3], v.mount[4], v.mount[5]);
+    values.ground_bias = Eigen::Vector3d(v.ground[0], v.ground[1], v.ground[2]);
+    values.camera = run_.camera.camera;
+    return values;
+  }
+
+  std::string CalibrationYaml(std::vector<std::string>* constrained) const {
+    CalibrationFile file;
+    file.values = ValuesOf(variables_);
+    Variables prior_variables;
+    prior_variables.laser = prior_.laser;
+    prior_variables.mount = prior_.mount;
+    prior_variables.ground = prior_.ground;
+    file.prior = ValuesOf(prior_variables);
+    const StripeSmoothingOptions& o = options_;
+    file.prior->laser_plane_std = Eigen::Vector3d(
+        o.prior_plane_tilt_rad, o.prior_plane_tilt_rad, o.prior_plane_offset_m);
+    file.prior->camera_mount_std_rpy = Eigen::Vector3d::Constant(o.prior_mount_rotation_rad);
+    file.prior->camera_mount_std_xyz = Eigen::Vector3d::Constant(o.prior_mount_translation_m);
+    file.prior->ground_bias_std = Eigen::Vector3d(
+        o.prior_ground_height_m, o.prior_ground_angle_rad, o.prior_ground_angle_rad);
+    if (laser_std_) {
+      file.values.laser_plane_std = laser_std_;
+      file.values.camera_mount_std_rpy = mount_std_->head<3>();
+      file.values.camera_mount_std_xyz = mount_std_->tail<3>();
+      file.values.ground_bias_std = ground_std_;
+      // Constrained: the data shrank the prior's sigma by at least half.
+      const auto shrunk = [](double posterior, double prior) {
+        return posterior < 0.5 * prior;
+      };
+      if (shrunk((*laser_std_)(0), o.prior_plane_tilt_rad) ||
+          shrunk((*laser_std_)(1), o.prior_plane_tilt_rad) ||
+          shrunk((*laser_std_)(2), o.prior_plane_offset_m)) {
+        constrained->push_back("laser_plane");
+      }
+      if (shrunk(mount_std_->head<3>().maxCoeff(), o.prior_mount_rotation_rad) ||
+          shrunk(mount_std_->head<3>().minCoeff(), o.prior_mount_rotation_rad)) {
+        constrained->push_back("camera_mount");
+      }
+      const char* ground_names[3] = {"ground_bias.body_height",
+                                     "ground_bias.body_pitch",
+                                     "ground_bias.body_roll"};
+      const double ground_priors[3] = {o.prior_ground_height_m,
+                                       o.prior_ground_angle_rad,
+                                       o.prior_ground_angle_rad};
+      for (int i = 0; i < 3; ++i) {
+        if (shrunk((*ground_std_)(i), ground_priors[i])) {
+          constrained->push_back(ground_names[i]);
+        }
+      }
+    }
+    file.constrained_by_data = *constrained;
+    return FormatCalibrationFile(file);
+  }
+
+  SE2d FramePose(const std::vector<std::array<double, 3>>& poses, int f,
+                 double scale) const {
+    const SE2d& a = anchor_from_frame_[f];
+    return PoseOf(poses[frames_[f].submap]) * SE2d(a.x * scale, a.y * scale, a.theta);
+  }
+
+  SmoothingResult MakeResult() const {
+    SmoothingResult result;
+    result.input = run_.path;
+    for (size_t f = 0; f < frames_.size(); ++f) {
+      const int frame = static_cast<int>(f);
+      result.trajectory.push_back(
+          {frames_[f].timestamp_ns,
+           FramePose(variables_.poses, frame, variables_.odometry[0])});
+      result.initial_trajectory.push_back(
+          {frames_[f].timestamp_ns, FramePose(initial_poses_, frame, 1.0)});
+    }
+    // Map scans from every detection, re-projected with the final
+    // calibration.
+    for (size_t f = 0; f < frames_.size(); ++f) {
+      MapScan scan;
+      scan.timestamp_ns = frames_[f].timestamp_ns;
+      scan.world_from_base = result.trajectory[f].world_from_base;
+      const Rigid3d base_from_camera = BaseFromCamera(
+          geometry_.chain, frames_[f].joints.data(), frames_[f].ground,
+          variables_.mount.data(), variables_.ground.data());
+      scan.sensor_in_base = base_from_camera.translation.head<2>();
+      for (int o : frames_[f].observations) {
+        Eigen::Vector3d p;
+        if (!ObservationPointInBase(geometry_, observations_[o],
+                                    variables_.laser.data(),
+                                    variables_.mount.data(),
+                                    variables_.ground.data(), &p)) {
+          continue;
+        }
+        scan.points_in_base.push_back(p.cast<float>());
+        if (std::abs(p.z()) < 0.015) {
+          scan.free_ends_in_base.push_back(p.head<2>().cast<float>());
+        } else {
+          scan.hits_in_base.push_back(p.head<2>().cast<float>());
+        }
+      }
+      result.scans.push_back(std::move(scan));
+    }
+    // The keyframe graph.
+    for (size_t k = 0; k < submaps_.size(); ++k) {
+      result.graph.vertices[static_cast<int>(k)] = PoseOf(variables_.poses[k]);
+    }
+    for (size_t k = 0; k + 1 < submaps_.size(); ++k) {
+      PoseGraphEdge edge;
+      edge.from = static_cast<int>(k);
+      edge.to = static_cast<int>(k + 1);
+      const SE2d& m = odometry_steps_[k].mean;
+      edge.measurement = SE2d(m.x * variables_.odometry[0], m.y * variables_.odometry[0], m.theta);
+      edge.information =
+          (odometry_steps_[k].covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
+      result.graph.edges.push_back(edge);
+    }
+    for (const LoopClosure& closure : loop_closures_) {
+      PoseGraphEdge edge;
+      edge.from = closure.a;
+      edge.to = closure.b;
+      edge.measurement = closure.a_from_b;
+      edge.information = closure.information;
+      edge.loop_closure = true;
+      result.graph.edges.push_back(edge);
+    }
+    std::vector<std::string> constrained;
+    result.calibration_yaml = CalibrationYaml(&constrained);
+
+    nlohmann::json& report = result.report;
+    report["input"] = run_.path;
+    report["kind"] = "recorded-run";
+    report["counts"] = {{"frames", run_.frames.size()},
+                        {"bad_frames", bad_frames_},
+                        {"scans", frames_.size()},
+                        {"keyframes", submaps_.size()},
+                        {"stripe_points", detected_points_},
+                        {"floor_hits", last_floor_hits_}};
+    report["bad_frame_reasons"] = bad_frame_reasons_;
+    report["constraints"] = {{"odometry", submaps_.empty() ? 0 : submaps_.size() - 1},
+                             {"scan_match", last_associations_},
+                             {"loop_closure", loop_closures_.size()},
+                             {"rejected_loop_closure", 0}};
+    report["solver"] = {{"initial_cost", first_cost_},
+                        {"final_cost", final_cost_},
+                        {"iterations", iterations_},
+                        {"termination", termination_},
+                        {"last_round", last_summary_}};
+    report["calibration"] = {{"mode", Refining() ? "refine" : "fixed"},
+                             {"range_model", options_.range_model},
+                             {"constrained_by_data", constrained},
+                             {"odometry_scale", variables_.odometry[0]},
+                             {"heading_drift_rad_per_m", variables_.odometry[1]},
+                             {"yaw_gain_correction", variables_.odometry[2]}};
+    report["scale_fixed_by"] =
+        Refining() && last_floor_hits_ > 0 ? "floor hits" : "motion model prior";
+    for (const auto& [stage, seconds] : stage_seconds_) {
+      report["seconds"][stage] = seconds;
+    }
+    struct rusage usage;
+    getrusage(RUSAGE_SELF, &usage);
+    report["peak_memory_mb"] = usage.ru_maxrss / 1024.0;
+    return result;
+  }
+
+  StripeSmoothingOptions options_;
+  RecordedRun run_;
+  StripeGeometry geometry_;
+  std::optional<CalibrationFile> prior_file_;
+  Variables prior_;
+  std::unique_ptr<MotionModel> motion_;
+
+  std::vector<FrameRecord> frames_;
+  std::vector<StripeObservation> observations_;
+  std::vector<bool> in_problem_;
+  std::vector<SE2d> anchor_from_frame_;
+  std::vector<Submap> submaps_;
+  std::vector<RelativeMotion> odometry_steps_;
+  Variables variables_;
+  std::vector<std::array<double, 3>> initial_poses_;
+  std::vector<LoopClosure> loop_closures_;
+  std::optional<Eigen::Vector3d> laser_std_, ground_std_;
+  std::optional<Eigen::Matrix<double, 6, 1>> mount_std_;
+
+  int bad_frames_ = 0;
+  std::vector<std::string> bad_frame_reasons_;
+  size_t detected_points_ = 0;
+  size_t last_associations_ = 0;
+  size_t last_floor_hits_ = 0;
+  int iterations_ = 0;
+  double first_cost_ = -1, final_cost_ = 0;
+  std::string termination_, last_summary_;
+  std::map<std::string, double> stage_seconds_;
+};
+
+}  // namespace
+
+SmoothingResult SmoothRecordedRun(const std::string& run_folder,
+                                  const StripeSmoothingOptions& options) {
+  StripeSmoother smoother(run_folder, options);
+  return smoother.Run();
+}
+
+}  // namespace stripeslam
