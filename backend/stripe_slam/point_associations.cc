@@ -1,10 +1,10 @@
 #include "backend/stripe_slam/point_associations.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
-
-#include <Eigen/Eigenvalues>
 
 namespace stripeslam {
 namespace {
@@ -57,8 +57,8 @@ std::vector<PointAssociation> AssociatePoints(
     const std::vector<Eigen::Vector2d>& points,
     const std::vector<bool>& usable,
     const AssociationOptions& options) {
-  const PointGrid grid(points, usable,
-                       std::max(options.radius_m, options.normal_radius_m));
+  const PointGrid grid(
+      points, usable, std::max(options.radius_m, options.normal_radius_m));
   const double radius2 = options.radius_m * options.radius_m;
   const double normal_radius2 =
       options.normal_radius_m * options.normal_radius_m;
@@ -89,8 +89,8 @@ std::vector<PointAssociation> AssociatePoints(
       }
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter);
       const double thin = eigen.eigenvalues()(0), wide = eigen.eigenvalues()(1);
-      if (wide > 0 && std::sqrt(std::max(thin, 0.0) / wide) <
-                          options.max_line_thickness) {
+      if (wide > 0 &&
+          std::sqrt(std::max(thin, 0.0) / wide) < options.max_line_thickness) {
         normal = eigen.eigenvectors().col(0);
       }
     }
@@ -107,9 +107,8 @@ std::vector<PointAssociation> AssociatePoints(
     grid.ForNeighbours(points[a], [&](int b) {
       const StripeObservation& ob = observations[b];
       if (ob.frame == oa.frame) return;
-      if (ob.submap == oa.submap &&
-          std::abs(ob.pan_radians - oa.pan_radians) <
-              options.min_pan_separation_rad) {
+      if (ob.submap == oa.submap && std::abs(ob.pan_radians - oa.pan_radians) <
+                                        options.min_pan_separation_rad) {
         return;
       }
       const double d2 = (points[b] - points[a]).squaredNorm();
@@ -127,8 +126,8 @@ std::vector<PointAssociation> AssociatePoints(
     association.a = static_cast<int>(a);
     association.b = best;
     association.normal = normal;
-    association.sigma_m = std::sqrt(var_a + var_b + options.model_sigma_m *
-                                                        options.model_sigma_m);
+    association.sigma_m = std::sqrt(
+        var_a + var_b + options.model_sigma_m * options.model_sigma_m);
     associations.push_back(association);
   }
   return associations;

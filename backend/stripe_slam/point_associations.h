@@ -1,10 +1,10 @@
 #pragma once
 
-#include <vector>
+#include "backend/stripe_slam/stripe_observation.h"
 
 #include <Eigen/Core>
 
-#include "backend/stripe_slam/stripe_observation.h"
+#include <vector>
 
 namespace stripeslam {
 
@@ -19,9 +19,9 @@ struct PointAssociation {
 };
 
 struct AssociationOptions {
-  double radius_m = 0.05;          // nearest neighbour must be this close
-  double normal_radius_m = 0.06;   // neighbourhood of the local line fit
-  double max_line_thickness = 0.1; // sqrt(lambda_min / lambda_max) bound
+  double radius_m = 0.05;           // nearest neighbour must be this close
+  double normal_radius_m = 0.06;    // neighbourhood of the local line fit
+  double max_line_thickness = 0.1;  // sqrt(lambda_min / lambda_max) bound
   int min_line_points = 5;
   double min_pan_separation_rad = 0.15;  // same-submap pairs only
   double model_sigma_m = 0.003;

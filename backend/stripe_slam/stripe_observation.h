@@ -1,10 +1,10 @@
 #pragma once
 
-#include <Eigen/Core>
-
 #include "frontend/geometry/kinematic_chain.h"
 #include "frontend/geometry/se2.h"
 #include "frontend/range/stripe_geometry.h"
+
+#include <Eigen/Core>
 
 namespace stripeslam {
 
@@ -39,8 +39,14 @@ bool ObservationPointInBase(const StripeGeometry& geometry,
     *point_in_base = obs.fixed_point_in_base.cast<T>();
     return true;
   }
-  return StripePointInBase(geometry, obs.ray_in_cam, obs.joints, obs.ground,
-                           laser_delta, mount, ground_bias, point_in_base);
+  return StripePointInBase(geometry,
+                           obs.ray_in_cam,
+                           obs.joints,
+                           obs.ground,
+                           laser_delta,
+                           mount,
+                           ground_bias,
+                           point_in_base);
 }
 
 // The observation's point in `world`: world_from_anchor * anchor_from_frame
@@ -55,15 +61,15 @@ bool ObservationPointInWorld(const StripeGeometry& geometry,
                              const T* odometry,
                              Eigen::Matrix<T, 2, 1>* point_in_world) {
   Eigen::Matrix<T, 3, 1> point_in_base;
-  if (!ObservationPointInBase(geometry, obs, laser_delta, mount, ground_bias,
-                              &point_in_base)) {
+  if (!ObservationPointInBase(
+          geometry, obs, laser_delta, mount, ground_bias, &point_in_base)) {
     return false;
   }
   const SE2<T> anchor_from_frame(T(obs.anchor_from_frame.x) * odometry[0],
                                  T(obs.anchor_from_frame.y) * odometry[0],
                                  T(obs.anchor_from_frame.theta));
-  const SE2<T> anchor(world_from_anchor[0], world_from_anchor[1],
-                      world_from_anchor[2]);
+  const SE2<T> anchor(
+      world_from_anchor[0], world_from_anchor[1], world_from_anchor[2]);
   const Eigen::Matrix<T, 2, 1> xy = point_in_base.template head<2>();
   *point_in_world = anchor * (anchor_from_frame * xy);
   return true;

@@ -1,10 +1,10 @@
 #pragma once
 
-#include <ceres/autodiff_cost_function.h>
-#include <Eigen/Core>
-
 #include "backend/stripe_slam/stripe_observation.h"
 #include "frontend/geometry/angle.h"
+
+#include <Eigen/Core>
+#include <ceres/autodiff_cost_function.h>
 
 namespace stripeslam {
 
@@ -37,10 +37,10 @@ class PointToLineResidual {
                   const T* odometry,
                   T* residual) const {
     Eigen::Matrix<T, 2, 1> pa, pb;
-    if (!ObservationPointInWorld(*geometry_, *a_, pose_a, laser, mount, ground,
-                                 odometry, &pa) ||
-        !ObservationPointInWorld(*geometry_, *b_, pose_b, laser, mount, ground,
-                                 odometry, &pb)) {
+    if (!ObservationPointInWorld(
+            *geometry_, *a_, pose_a, laser, mount, ground, odometry, &pa) ||
+        !ObservationPointInWorld(
+            *geometry_, *b_, pose_b, laser, mount, ground, odometry, &pb)) {
       return false;
     }
     residual[0] = normal_.cast<T>().dot(pa - pb) / T(sigma_);
@@ -52,10 +52,14 @@ class PointToLineResidual {
                                      const StripeObservation* b,
                                      const Eigen::Vector2d& normal,
                                      double sigma) {
-    return new ceres::AutoDiffCostFunction<PointToLineResidual, 1 /* r */,
-                                           3 /* pose a */, 3 /* pose b */,
-                                           3 /* laser */, 6 /* mount */,
-                                           3 /* ground */, 3 /* odometry */>(
+    return new ceres::AutoDiffCostFunction<PointToLineResidual,
+                                           1 /* r */,
+                                           3 /* pose a */,
+                                           3 /* pose b */,
+                                           3 /* laser */,
+                                           6 /* mount */,
+                                           3 /* ground */,
+                                           3 /* odometry */>(
         new PointToLineResidual(geometry, a, b, normal, sigma));
   }
 
@@ -87,10 +91,10 @@ class SameSubmapPointToLineResidual {
                   const T* odometry,
                   T* residual) const {
     Eigen::Matrix<T, 2, 1> pa, pb;
-    if (!ObservationPointInWorld(*geometry_, *a_, pose, laser, mount, ground,
-                                 odometry, &pa) ||
-        !ObservationPointInWorld(*geometry_, *b_, pose, laser, mount, ground,
-                                 odometry, &pb)) {
+    if (!ObservationPointInWorld(
+            *geometry_, *a_, pose, laser, mount, ground, odometry, &pa) ||
+        !ObservationPointInWorld(
+            *geometry_, *b_, pose, laser, mount, ground, odometry, &pb)) {
       return false;
     }
     residual[0] = normal_.cast<T>().dot(pa - pb) / T(sigma_);
@@ -102,9 +106,12 @@ class SameSubmapPointToLineResidual {
                                      const StripeObservation* b,
                                      const Eigen::Vector2d& normal,
                                      double sigma) {
-    return new ceres::AutoDiffCostFunction<SameSubmapPointToLineResidual, 1,
-                                           3 /* pose */, 3 /* laser */,
-                                           6 /* mount */, 3 /* ground */,
+    return new ceres::AutoDiffCostFunction<SameSubmapPointToLineResidual,
+                                           1,
+                                           3 /* pose */,
+                                           3 /* laser */,
+                                           6 /* mount */,
+                                           3 /* ground */,
                                            3 /* odometry */>(
         new SameSubmapPointToLineResidual(geometry, a, b, normal, sigma));
   }
@@ -142,8 +149,11 @@ class FloorHitResidual {
   static ceres::CostFunction* Create(const StripeGeometry* geometry,
                                      const StripeObservation* obs,
                                      double sigma) {
-    return new ceres::AutoDiffCostFunction<FloorHitResidual, 1, 3 /* laser */,
-                                           6 /* mount */, 3 /* ground */>(
+    return new ceres::AutoDiffCostFunction<FloorHitResidual,
+                                           1,
+                                           3 /* laser */,
+                                           6 /* mount */,
+                                           3 /* ground */>(
         new FloorHitResidual(geometry, obs, sigma));
   }
 
@@ -190,8 +200,11 @@ class OdometryResidual {
   static ceres::CostFunction* Create(const SE2d& a_from_b,
                                      double distance_m,
                                      const Eigen::Matrix3d& sqrt_information) {
-    return new ceres::AutoDiffCostFunction<OdometryResidual, 3, 3 /* pose a */,
-                                           3 /* pose b */, 3 /* odometry */>(
+    return new ceres::AutoDiffCostFunction<OdometryResidual,
+                                           3,
+                                           3 /* pose a */,
+                                           3 /* pose b */,
+                                           3 /* odometry */>(
         new OdometryResidual(a_from_b, distance_m, sqrt_information));
   }
 
@@ -215,9 +228,10 @@ class RelativePoseResidual {
     const SE2<T> b(pose_b[0], pose_b[1], pose_b[2]);
     const Eigen::Matrix<T, 2, 1> dt =
         a.rotation().transpose() * (b.translation() - a.translation());
-    Eigen::Matrix<T, 3, 1> e(dt(0) - T(a_from_b_.x), dt(1) - T(a_from_b_.y),
-                             NormalizeAngle(pose_b[2] - pose_a[2] -
-                                            T(a_from_b_.theta)));
+    Eigen::Matrix<T, 3, 1> e(
+        dt(0) - T(a_from_b_.x),
+        dt(1) - T(a_from_b_.y),
+        NormalizeAngle(pose_b[2] - pose_a[2] - T(a_from_b_.theta)));
     Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
     r = sqrt_information_.cast<T>() * e;
     return true;

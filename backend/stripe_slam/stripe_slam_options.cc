@@ -1,10 +1,10 @@
 #include "backend/stripe_slam/stripe_slam_options.h"
 
+#include "frontend/io/input_error.h"
+
 #include <functional>
 #include <map>
 #include <sstream>
-
-#include "frontend/io/input_error.h"
 
 namespace stripeslam {
 namespace {
@@ -83,21 +83,24 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
   StripeSmoothingOptions options;
   if (!node) return options;
   if (!node.IsMap()) {
-    throw InputError(path, node.Mark().line + 1,
+    throw InputError(path,
+                     node.Mark().line + 1,
                      "'stripe_slam' must be a mapping of option: value");
   }
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
     const auto it = Fields().find(key);
     if (it == Fields().end()) {
-      throw InputError(path, item.first.Mark().line + 1,
+      throw InputError(path,
+                       item.first.Mark().line + 1,
                        "unknown option 'stripe_slam." + key +
                            "' (see stripeslam config --defaults)");
     }
     try {
       it->second.read(&options, item.second);
     } catch (const YAML::Exception&) {
-      throw InputError(path, item.second.Mark().line + 1,
+      throw InputError(path,
+                       item.second.Mark().line + 1,
                        "option 'stripe_slam." + key + "' has the wrong type");
     }
   }
@@ -106,7 +109,8 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
   }
   if (options.column_stride < 1 || options.submap_seconds <= 0 ||
       options.em_iterations < 1) {
-    throw InputError(path, 0,
+    throw InputError(path,
+                     0,
                      "stripe_slam: column_stride, submap_seconds and "
                      "em_iterations must be positive");
   }

@@ -1,8 +1,8 @@
 #pragma once
 
-#include <string>
-
 #include <yaml-cpp/yaml.h>
+
+#include <string>
 
 namespace stripeslam {
 
@@ -18,9 +18,9 @@ struct StripeSmoothingOptions {
   std::string table_file;        // table.yaml for the disparity model
 
   // Front end.
-  int column_stride = 2;         // use every n-th detected column
-  double min_quality = 0.2;      // detections below are dropped
-  double max_range_m = 1.2;      // points farther from the camera dropped
+  int column_stride = 2;     // use every n-th detected column
+  double min_quality = 0.2;  // detections below are dropped
+  double max_range_m = 1.2;  // points farther from the camera dropped
 
   // Submaps: frames of one stretch of time share a keyframe pose; short-term
   // odometry places the frames inside it.
@@ -31,11 +31,11 @@ struct StripeSmoothingOptions {
   int em_iterations = 6;
   double association_radius_start_m = 0.10;
   double association_radius_end_m = 0.03;
-  double normal_radius_m = 0.06;    // neighbourhood for a local wall line
+  double normal_radius_m = 0.06;         // neighbourhood for a local wall line
   double min_pan_separation_rad = 0.15;  // same-submap pairs need this much
-  double model_sigma_m = 0.003;     // floor of every point residual's sigma
-  double floor_sigma_m = 0.002;     // floor-hit height sigma
-  double robust_scale = 2.0;        // Cauchy loss scale, in sigmas
+  double model_sigma_m = 0.003;  // floor of every point residual's sigma
+  double floor_sigma_m = 0.002;  // floor-hit height sigma
+  double robust_scale = 2.0;     // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 
   // Loop closures by correlative matching of submaps.
@@ -46,14 +46,14 @@ struct StripeSmoothingOptions {
   double loop_min_separation_s = 20.0;  // in time, to be a loop at all
 
   // Priors (1 sigma) around the nominal calibration.
-  double prior_plane_tilt_rad = 0.06;   // ~3.4 deg
+  double prior_plane_tilt_rad = 0.06;  // ~3.4 deg
   double prior_plane_offset_m = 0.005;
   double prior_mount_rotation_rad = 0.02;
   bool refine_mount_translation = false;
   double prior_mount_translation_m = 0.002;
   double prior_ground_height_m = 0.01;
   double prior_ground_angle_rad = 0.03;
-  double prior_odometry_scale = 0.05;       // relative
+  double prior_odometry_scale = 0.05;  // relative
   double prior_heading_drift_rad_per_m = 0.05;
   double prior_yaw_gain = 0.05;  // relative error of commanded turn rates
 

@@ -1,15 +1,5 @@
 #include "backend/stripe_slam/stripe_smoother.h"
 
-#include <algorithm>
-#include <array>
-#include <chrono>
-#include <cmath>
-#include <memory>
-
-#include <ceres/ceres.h>
-#include <ceres/normal_prior.h>
-#include <sys/resource.h>
-
 #include "backend/scan_matching/scan_matcher.h"
 #include "backend/solver/solver_choice.h"
 #include "backend/stripe_slam/point_associations.h"
@@ -21,6 +11,16 @@
 #include "frontend/range/triangulation_range_model.h"
 #include "frontend/stripe/stripe_detector.h"
 #include "frontend/util/progress.h"
+
+#include <ceres/ceres.h>
+#include <ceres/normal_prior.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sys/resource.h>
 
 namespace stripeslam {
 namespace {
@@ -66,7 +66,8 @@ struct LoopClosure {
 SE2d PoseOf(const std::array<double, 3>& p) { return SE2d(p[0], p[1], p[2]); }
 
 Eigen::Matrix3d UpperSqrtInformation(const Eigen::Matrix3d& information) {
-  const Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (information + information.transpose()));
+  const Eigen::LLT<Eigen::Matrix3d> llt(
+      0.5 * (information + information.transpose()));
   return llt.matrixU();  // SᵀS = Ω
 }
 
@@ -97,7 +98,8 @@ class StripeSmoother {
     ExtractObservations();
     stage_seconds_["frontend"] = SecondsSince(start);
     if (frames_.empty()) {
-      throw InputError(run_.path, 0,
+      throw InputError(run_.path,
+                       0,
                        "no usable frame: all " +
                            std::to_string(run_.frames.size()) +
                            " images are missing or undecodable");
@@ -114,8 +116,10 @@ class StripeSmoother {
   }
 
  private:
-  bool Refining() const { return options_.calibration == "refine" &&
-                                 options_.range_model == "triangulation"; }
+  bool Refining() const {
+    return options_.calibration == "refine" &&
+           options_.range_model == "triangulation";
+  }
 
   void ExtractObservations() {
     StripeDetectorOptions detector_options;
@@ -132,9 +136,11 @@ class StripeSmoother {
       model = std::make_unique<TriangulationRangeModel>(
           run_.camera.camera, geometry_, state, range_options);
     } else {
-      model = MakeRangeModel(options_.range_model, run_,
+      model = MakeRangeModel(options_.range_model,
+                             run_,
                              prior_file_ ? &prior_file_->values : nullptr,
-                             range_options, options_.table_file);
+                             range_options,
+                             options_.table_file);
     }
     const int pan_index = run_.config.chain.JointIndex("head_pan");
     Progress progress("front end", run_.frames.size());
@@ -163,8 +169,8 @@ class StripeSmoother {
       for (const StripeDetection& d : detections.detections) {
         if (d.quality < options_.min_quality) continue;
         RangeMeasurement m;
-        if (!model->Measure(frame.joints, frame.ground,
-                            Eigen::Vector2d(d.u, d.v), &m)) {
+        if (!model->Measure(
+                frame.joints, frame.ground, Eigen::Vector2d(d.u, d.v), &m)) {
           continue;
         }
         StripeObservation obs;
@@ -196,8 +202,7 @@ class StripeSmoother {
   }
 
   void BuildSubmaps() {
-    const int64_t span_ns =
-        static_cast<int64_t>(options_.submap_seconds * 1e9);
+    const int64_t span_ns = static_cast<int64_t>(options_.submap_seconds * 1e9);
     for (size_t i = 0; i < frames_.size(); ++i) {
       if (submaps_.empty() ||
           frames_[i].timestamp_ns -
@@ -231,12 +236,13 @@ class StripeSmoother {
     SE2d world_from_anchor;
     for (size_t k = 0; k < submaps_.size(); ++k) {
       if (k > 0) {
-        const RelativeMotion step = motion_->MotionBetween(AnchorTime(k - 1), AnchorTime(k));
+        const RelativeMotion step =
+            motion_->MotionBetween(AnchorTime(k - 1), AnchorTime(k));
         world_from_anchor = world_from_anchor * step.mean;
         odometry_steps_.push_back(step);
       }
-      variables_.poses[k] = {world_from_anchor.x, world_from_anchor.y,
-                             world_from_anchor.theta};
+      variables_.poses[k] = {
+          world_from_anchor.x, world_from_anchor.y, world_from_anchor.theta};
     }
     initial_poses_ = variables_.poses;
   }
@@ -248,23 +254,31 @@ class StripeSmoother {
   // Points of every observation in world at the current variables; false
   // where the ray misses the plane.
   void ProjectAll(std::vector<Eigen::Vector2d>* points,
-                  std::vector<bool>* valid, std::vector<double>* heights) const {
+                  std::vector<bool>* valid,
+                  std::vector<double>* heights) const {
     points->assign(observations_.size(), Eigen::Vector2d::Zero());
     valid->assign(observations_.size(), false);
     heights->assign(observations_.size(), 0.0);
     for (size_t i = 0; i < observations_.size(); ++i) {
       const StripeObservation& obs = observations_[i];
       Eigen::Vector3d in_base;
-      if (!ObservationPointInBase(geometry_, obs, variables_.laser.data(),
+      if (!ObservationPointInBase(geometry_,
+                                  obs,
+                                  variables_.laser.data(),
                                   variables_.mount.data(),
-                                  variables_.ground.data(), &in_base)) {
+                                  variables_.ground.data(),
+                                  &in_base)) {
         continue;
       }
       Eigen::Vector2d in_world;
-      ObservationPointInWorld(geometry_, obs, variables_.poses[obs.submap].data(),
-                              variables_.laser.data(), variables_.mount.data(),
+      ObservationPointInWorld(geometry_,
+                              obs,
+                              variables_.poses[obs.submap].data(),
+                              variables_.laser.data(),
+                              variables_.mount.data(),
                               variables_.ground.data(),
-                              variables_.odometry.data(), &in_world);
+                              variables_.odometry.data(),
+                              &in_world);
       (*points)[i] = in_world;
       (*valid)[i] = true;
       (*heights)[i] = in_base.z();
@@ -281,7 +295,8 @@ class StripeSmoother {
     for (size_t i = 0; i < observations_.size(); ++i) {
       if (!usable[i]) continue;
       const int s = observations_[i].submap;
-      local[s].push_back({PoseOf(variables_.poses[s]).inverse() * points[i], 1.0});
+      local[s].push_back(
+          {PoseOf(variables_.poses[s]).inverse() * points[i], 1.0});
     }
     ScanMatcherOptions matcher;
     matcher.correlative.linear_window_meters = options_.loop_search_radius_m;
@@ -298,8 +313,9 @@ class StripeSmoother {
       double best_distance = options_.loop_search_radius_m + 0.5;
       for (size_t a = 0; a < b; ++a) {
         if (AnchorTime(b) - AnchorTime(a) < min_separation_ns) continue;
-        const double distance =
-            (PoseOf(variables_.poses[a]).translation() - world_from_b.translation()).norm();
+        const double distance = (PoseOf(variables_.poses[a]).translation() -
+                                 world_from_b.translation())
+                                    .norm();
         if (distance < best_distance && local[a].size() >= 30) {
           best_distance = distance;
           best = static_cast<int>(a);
@@ -314,7 +330,8 @@ class StripeSmoother {
            ++n) {
         if (static_cast<size_t>(n) >= b) continue;
         const SE2d a_from_n = a_from_world * PoseOf(variables_.poses[n]);
-        for (const auto& p : local[n]) map_points.push_back({a_from_n * p.point, 1.0});
+        for (const auto& p : local[n])
+          map_points.push_back({a_from_n * p.point, 1.0});
       }
       const LikelihoodGrid grid(map_points, grid_options);
       const SE2d a_from_b_guess = a_from_world * world_from_b;
@@ -336,7 +353,8 @@ class StripeSmoother {
     Progress progress("smoothing", rounds);
     for (int round = 0; round < rounds; ++round) {
       progress.Update(round);
-      const double w = rounds > 1 ? static_cast<double>(round) / (rounds - 1) : 1.0;
+      const double w =
+          rounds > 1 ? static_cast<double>(round) / (rounds - 1) : 1.0;
       AssociationOptions association;
       association.radius_m = (1 - w) * options_.association_radius_start_m +
                              w * options_.association_radius_end_m;
@@ -379,7 +397,8 @@ class StripeSmoother {
     problem.AddParameterBlock(mount, 6);
     problem.AddParameterBlock(ground, 3);
     problem.AddParameterBlock(odometry, 3);
-    for (auto& pose : variables_.poses) problem.AddParameterBlock(pose.data(), 3);
+    for (auto& pose : variables_.poses)
+      problem.AddParameterBlock(pose.data(), 3);
     problem.SetParameterBlockConstant(variables_.poses[0].data());
 
     // Odometry between consecutive anchors (Gaussian: odometry is not where
@@ -389,18 +408,22 @@ class StripeSmoother {
       const Eigen::Matrix3d information =
           (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
       problem.AddResidualBlock(
-          OdometryResidual::Create(step.mean, step.mean.translation().norm(),
+          OdometryResidual::Create(step.mean,
+                                   step.mean.translation().norm(),
                                    UpperSqrtInformation(information)),
-          nullptr, variables_.poses[k].data(), variables_.poses[k + 1].data(),
+          nullptr,
+          variables_.poses[k].data(),
+          variables_.poses[k + 1].data(),
           odometry);
     }
     // Loop closures: robust.
     ceres::CauchyLoss loop_loss(1.0);
     for (const LoopClosure& closure : loop_closures_) {
       problem.AddResidualBlock(
-          RelativePoseResidual::Create(closure.a_from_b,
-                                       UpperSqrtInformation(closure.information)),
-          &loop_loss, variables_.poses[closure.a].data(),
+          RelativePoseResidual::Create(
+              closure.a_from_b, UpperSqrtInformation(closure.information)),
+          &loop_loss,
+          variables_.poses[closure.a].data(),
           variables_.poses[closure.b].data());
     }
     // Point-to-line associations: robust.
@@ -409,17 +432,24 @@ class StripeSmoother {
       const StripeObservation* oa = &observations_[a.a];
       const StripeObservation* ob = &observations_[a.b];
       if (oa->submap == ob->submap) {
-        problem.AddResidualBlock(
-            SameSubmapPointToLineResidual::Create(&geometry_, oa, ob, a.normal,
-                                                  a.sigma_m),
-            &point_loss, variables_.poses[oa->submap].data(), laser, mount,
-            ground, odometry);
+        problem.AddResidualBlock(SameSubmapPointToLineResidual::Create(
+                                     &geometry_, oa, ob, a.normal, a.sigma_m),
+                                 &point_loss,
+                                 variables_.poses[oa->submap].data(),
+                                 laser,
+                                 mount,
+                                 ground,
+                                 odometry);
       } else {
-        problem.AddResidualBlock(
-            PointToLineResidual::Create(&geometry_, oa, ob, a.normal, a.sigma_m),
-            &point_loss, variables_.poses[oa->submap].data(),
-            variables_.poses[ob->submap].data(), laser, mount, ground,
-            odometry);
+        problem.AddResidualBlock(PointToLineResidual::Create(
+                                     &geometry_, oa, ob, a.normal, a.sigma_m),
+                                 &point_loss,
+                                 variables_.poses[oa->submap].data(),
+                                 variables_.poses[ob->submap].data(),
+                                 laser,
+                                 mount,
+                                 ground,
+                                 odometry);
       }
     }
     // Floor hits: the metric anchor.
@@ -427,9 +457,12 @@ class StripeSmoother {
       for (size_t i = 0; i < observations_.size(); ++i) {
         if (!floor[i]) continue;
         problem.AddResidualBlock(
-            FloorHitResidual::Create(&geometry_, &observations_[i],
-                                     options_.floor_sigma_m),
-            &point_loss, laser, mount, ground);
+            FloorHitResidual::Create(
+                &geometry_, &observations_[i], options_.floor_sigma_m),
+            &point_loss,
+            laser,
+            mount,
+            ground);
       }
     }
     AddPriors(&problem);
@@ -459,23 +492,46 @@ class StripeSmoother {
   // residual, and the many point residuals would outvote the priors.
   void BoundToPriors(ceres::Problem* problem) {
     const StripeSmoothingOptions& o = options_;
-    const auto bound = [&](double* block, const double* mean, int i, double sigma) {
-      problem->SetParameterLowerBound(block, i, mean[i] - 3 * sigma);
-      problem->SetParameterUpperBound(block, i, mean[i] + 3 * sigma);
-    };
-    for (int i = 0; i < 2; ++i) bound(variables_.laser.data(), prior_.laser.data(), i, o.prior_plane_tilt_rad);
-    bound(variables_.laser.data(), prior_.laser.data(), 2, o.prior_plane_offset_m);
-    for (int i = 0; i < 3; ++i) bound(variables_.mount.data(), prior_.mount.data(), i, o.prior_mount_rotation_rad);
-    bound(variables_.ground.data(), prior_.ground.data(), 0, o.prior_ground_height_m);
-    for (int i = 1; i < 3; ++i) bound(variables_.ground.data(), prior_.ground.data(), i, o.prior_ground_angle_rad);
+    const auto bound =
+        [&](double* block, const double* mean, int i, double sigma) {
+          problem->SetParameterLowerBound(block, i, mean[i] - 3 * sigma);
+          problem->SetParameterUpperBound(block, i, mean[i] + 3 * sigma);
+        };
+    for (int i = 0; i < 2; ++i)
+      bound(variables_.laser.data(),
+            prior_.laser.data(),
+            i,
+            o.prior_plane_tilt_rad);
+    bound(variables_.laser.data(),
+          prior_.laser.data(),
+          2,
+          o.prior_plane_offset_m);
+    for (int i = 0; i < 3; ++i)
+      bound(variables_.mount.data(),
+            prior_.mount.data(),
+            i,
+            o.prior_mount_rotation_rad);
+    bound(variables_.ground.data(),
+          prior_.ground.data(),
+          0,
+          o.prior_ground_height_m);
+    for (int i = 1; i < 3; ++i)
+      bound(variables_.ground.data(),
+            prior_.ground.data(),
+            i,
+            o.prior_ground_angle_rad);
     const double odometry_mean[3] = {1.0, 0.0, 0.0};
     bound(variables_.odometry.data(), odometry_mean, 0, o.prior_odometry_scale);
-    bound(variables_.odometry.data(), odometry_mean, 1, o.prior_heading_drift_rad_per_m);
+    bound(variables_.odometry.data(),
+          odometry_mean,
+          1,
+          o.prior_heading_drift_rad_per_m);
     bound(variables_.odometry.data(), odometry_mean, 2, o.prior_yaw_gain);
   }
 
   void AddPriors(ceres::Problem* problem) {
-    const auto add_prior = [&](double* block, const double* mean,
+    const auto add_prior = [&](double* block,
+                               const double* mean,
                                const std::vector<double>& sigmas) {
       const int n = static_cast<int>(sigmas.size());
       Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
@@ -487,19 +543,29 @@ class StripeSmoother {
       problem->AddResidualBlock(new ceres::NormalPrior(a, b), nullptr, block);
     };
     const StripeSmoothingOptions& o = options_;
-    add_prior(variables_.laser.data(), prior_.laser.data(),
-              {o.prior_plane_tilt_rad, o.prior_plane_tilt_rad,
+    add_prior(variables_.laser.data(),
+              prior_.laser.data(),
+              {o.prior_plane_tilt_rad,
+               o.prior_plane_tilt_rad,
                o.prior_plane_offset_m});
-    add_prior(variables_.mount.data(), prior_.mount.data(),
-              {o.prior_mount_rotation_rad, o.prior_mount_rotation_rad,
-               o.prior_mount_rotation_rad, o.prior_mount_translation_m,
-               o.prior_mount_translation_m, o.prior_mount_translation_m});
-    add_prior(variables_.ground.data(), prior_.ground.data(),
-              {o.prior_ground_height_m, o.prior_ground_angle_rad,
+    add_prior(variables_.mount.data(),
+              prior_.mount.data(),
+              {o.prior_mount_rotation_rad,
+               o.prior_mount_rotation_rad,
+               o.prior_mount_rotation_rad,
+               o.prior_mount_translation_m,
+               o.prior_mount_translation_m,
+               o.prior_mount_translation_m});
+    add_prior(variables_.ground.data(),
+              prior_.ground.data(),
+              {o.prior_ground_height_m,
+               o.prior_ground_angle_rad,
                o.prior_ground_angle_rad});
     const double odometry_mean[3] = {1.0, 0.0, 0.0};
-    add_prior(variables_.odometry.data(), odometry_mean,
-              {o.prior_odometry_scale, o.prior_heading_drift_rad_per_m,
+    add_prior(variables_.odometry.data(),
+              odometry_mean,
+              {o.prior_odometry_scale,
+               o.prior_heading_drift_rad_per_m,
                o.prior_yaw_gain});
   }
 
@@ -513,7 +579,8 @@ class StripeSmoother {
     std::vector<double> heights;
     ProjectAll(&points, &valid, &heights);
     // Rebuild the last round's problem for its Hessian.
-    std::vector<bool> wall(observations_.size(), false), floor(observations_.size(), false);
+    std::vector<bool> wall(observations_.size(), false),
+        floor(observations_.size(), false);
     for (size_t i = 0; i < observations_.size(); ++i) {
       if (!valid[i] || !in_problem_[i]) continue;
       (std::abs(heights[i]) < 0.015 ? floor : wall)[i] = true;
@@ -523,7 +590,8 @@ class StripeSmoother {
     association.normal_radius_m = options_.normal_radius_m;
     association.min_pan_separation_rad = options_.min_pan_separation_rad;
     association.model_sigma_m = options_.model_sigma_m;
-    const auto associations = AssociatePoints(observations_, points, wall, association);
+    const auto associations =
+        AssociatePoints(observations_, points, wall, association);
 
     ceres::Problem problem;
     double* laser = variables_.laser.data();
@@ -541,23 +609,35 @@ class StripeSmoother {
       const StripeObservation* oa = &observations_[a.a];
       const StripeObservation* ob = &observations_[a.b];
       if (oa->submap == ob->submap) {
-        problem.AddResidualBlock(
-            SameSubmapPointToLineResidual::Create(&geometry_, oa, ob, a.normal, a.sigma_m),
-            nullptr, variables_.poses[oa->submap].data(), laser, mount, ground,
-            variables_.odometry.data());
+        problem.AddResidualBlock(SameSubmapPointToLineResidual::Create(
+                                     &geometry_, oa, ob, a.normal, a.sigma_m),
+                                 nullptr,
+                                 variables_.poses[oa->submap].data(),
+                                 laser,
+                                 mount,
+                                 ground,
+                                 variables_.odometry.data());
       } else {
-        problem.AddResidualBlock(
-            PointToLineResidual::Create(&geometry_, oa, ob, a.normal, a.sigma_m),
-            nullptr, variables_.poses[oa->submap].data(),
-            variables_.poses[ob->submap].data(), laser, mount, ground,
-            variables_.odometry.data());
+        problem.AddResidualBlock(PointToLineResidual::Create(
+                                     &geometry_, oa, ob, a.normal, a.sigma_m),
+                                 nullptr,
+                                 variables_.poses[oa->submap].data(),
+                                 variables_.poses[ob->submap].data(),
+                                 laser,
+                                 mount,
+                                 ground,
+                                 variables_.odometry.data());
       }
     }
     for (size_t i = 0; i < observations_.size(); ++i) {
       if (!floor[i]) continue;
       problem.AddResidualBlock(
-          FloorHitResidual::Create(&geometry_, &observations_[i], options_.floor_sigma_m),
-          nullptr, laser, mount, ground);
+          FloorHitResidual::Create(
+              &geometry_, &observations_[i], options_.floor_sigma_m),
+          nullptr,
+          laser,
+          mount,
+          ground);
     }
     AddPriors(&problem);
     ceres::Covariance::Options covariance_options;
@@ -581,8 +661,10 @@ class StripeSmoother {
     CalibrationValues values;
     values.laser_frame = run_.laser.frame;
     values.laser_plane = geometry_.laser.Apply(v.laser.data());
-    values.camera_mount_rpy = Eigen::Vector3d(v.mount[0], v.mount[1], v.mount[2]);
-    values.camera_mount_xyz = Eigen::Vector3d(v.mount[3], v.mount[4], v.mount[5]);
+    values.camera_mount_rpy =
+        Eigen::Vector3d(v.mount[0], v.mount[1], v.mount[2]);
+    values.camera_mount_xyz =
+        Eigen::Vector3d(v.mount[3], v.mount[4], v.mount[5]);
     values.ground_bias = Eigen::Vector3d(v.ground[0], v.ground[1], v.ground[2]);
     values.camera = run_.camera.camera;
     return values;
@@ -599,10 +681,13 @@ class StripeSmoother {
     const StripeSmoothingOptions& o = options_;
     file.prior->laser_plane_std = Eigen::Vector3d(
         o.prior_plane_tilt_rad, o.prior_plane_tilt_rad, o.prior_plane_offset_m);
-    file.prior->camera_mount_std_rpy = Eigen::Vector3d::Constant(o.prior_mount_rotation_rad);
-    file.prior->camera_mount_std_xyz = Eigen::Vector3d::Constant(o.prior_mount_translation_m);
-    file.prior->ground_bias_std = Eigen::Vector3d(
-        o.prior_ground_height_m, o.prior_ground_angle_rad, o.prior_ground_angle_rad);
+    file.prior->camera_mount_std_rpy =
+        Eigen::Vector3d::Constant(o.prior_mount_rotation_rad);
+    file.prior->camera_mount_std_xyz =
+        Eigen::Vector3d::Constant(o.prior_mount_translation_m);
+    file.prior->ground_bias_std = Eigen::Vector3d(o.prior_ground_height_m,
+                                                  o.prior_ground_angle_rad,
+                                                  o.prior_ground_angle_rad);
     if (laser_std_) {
       file.values.laser_plane_std = laser_std_;
       file.values.camera_mount_std_rpy = mount_std_->head<3>();
@@ -617,8 +702,10 @@ class StripeSmoother {
           shrunk((*laser_std_)(2), o.prior_plane_offset_m)) {
         constrained->push_back("laser_plane");
       }
-      if (shrunk(mount_std_->head<3>().maxCoeff(), o.prior_mount_rotation_rad) ||
-          shrunk(mount_std_->head<3>().minCoeff(), o.prior_mount_rotation_rad)) {
+      if (shrunk(mount_std_->head<3>().maxCoeff(),
+                 o.prior_mount_rotation_rad) ||
+          shrunk(mount_std_->head<3>().minCoeff(),
+                 o.prior_mount_rotation_rad)) {
         constrained->push_back("camera_mount");
       }
       const char* ground_names[3] = {"ground_bias.body_height",
@@ -637,10 +724,12 @@ class StripeSmoother {
     return FormatCalibrationFile(file);
   }
 
-  SE2d FramePose(const std::vector<std::array<double, 3>>& poses, int f,
+  SE2d FramePose(const std::vector<std::array<double, 3>>& poses,
+                 int f,
                  double scale) const {
     const SE2d& a = anchor_from_frame_[f];
-    return PoseOf(poses[frames_[f].submap]) * SE2d(a.x * scale, a.y * scale, a.theta);
+    return PoseOf(poses[frames_[f].submap]) *
+           SE2d(a.x * scale, a.y * scale, a.theta);
   }
 
   SmoothingResult MakeResult() const {
@@ -660,16 +749,20 @@ class StripeSmoother {
       MapScan scan;
       scan.timestamp_ns = frames_[f].timestamp_ns;
       scan.world_from_base = result.trajectory[f].world_from_base;
-      const Rigid3d base_from_camera = BaseFromCamera(
-          geometry_.chain, frames_[f].joints.data(), frames_[f].ground,
-          variables_.mount.data(), variables_.ground.data());
+      const Rigid3d base_from_camera = BaseFromCamera(geometry_.chain,
+                                                      frames_[f].joints.data(),
+                                                      frames_[f].ground,
+                                                      variables_.mount.data(),
+                                                      variables_.ground.data());
       scan.sensor_in_base = base_from_camera.translation.head<2>();
       for (int o : frames_[f].observations) {
         Eigen::Vector3d p;
-        if (!ObservationPointInBase(geometry_, observations_[o],
+        if (!ObservationPointInBase(geometry_,
+                                    observations_[o],
                                     variables_.laser.data(),
                                     variables_.mount.data(),
-                                    variables_.ground.data(), &p)) {
+                                    variables_.ground.data(),
+                                    &p)) {
           continue;
         }
         scan.points_in_base.push_back(p.cast<float>());
@@ -690,9 +783,11 @@ class StripeSmoother {
       edge.from = static_cast<int>(k);
       edge.to = static_cast<int>(k + 1);
       const SE2d& m = odometry_steps_[k].mean;
-      edge.measurement = SE2d(m.x * variables_.odometry[0], m.y * variables_.odometry[0], m.theta);
+      edge.measurement = SE2d(
+          m.x * variables_.odometry[0], m.y * variables_.odometry[0], m.theta);
       edge.information =
-          (odometry_steps_[k].covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
+          (odometry_steps_[k].covariance + 1e-8 * Eigen::Matrix3d::Identity())
+              .inverse();
       result.graph.edges.push_back(edge);
     }
     for (const LoopClosure& closure : loop_closures_) {
@@ -717,23 +812,26 @@ class StripeSmoother {
                         {"stripe_points", detected_points_},
                         {"floor_hits", last_floor_hits_}};
     report["bad_frame_reasons"] = bad_frame_reasons_;
-    report["constraints"] = {{"odometry", submaps_.empty() ? 0 : submaps_.size() - 1},
-                             {"scan_match", last_associations_},
-                             {"loop_closure", loop_closures_.size()},
-                             {"rejected_loop_closure", 0}};
+    report["constraints"] = {
+        {"odometry", submaps_.empty() ? 0 : submaps_.size() - 1},
+        {"scan_match", last_associations_},
+        {"loop_closure", loop_closures_.size()},
+        {"rejected_loop_closure", 0}};
     report["solver"] = {{"initial_cost", first_cost_},
                         {"final_cost", final_cost_},
                         {"iterations", iterations_},
                         {"termination", termination_},
                         {"last_round", last_summary_}};
-    report["calibration"] = {{"mode", Refining() ? "refine" : "fixed"},
-                             {"range_model", options_.range_model},
-                             {"constrained_by_data", constrained},
-                             {"odometry_scale", variables_.odometry[0]},
-                             {"heading_drift_rad_per_m", variables_.odometry[1]},
-                             {"yaw_gain_correction", variables_.odometry[2]}};
-    report["scale_fixed_by"] =
-        Refining() && last_floor_hits_ > 0 ? "floor hits" : "motion model prior";
+    report["calibration"] = {
+        {"mode", Refining() ? "refine" : "fixed"},
+        {"range_model", options_.range_model},
+        {"constrained_by_data", constrained},
+        {"odometry_scale", variables_.odometry[0]},
+        {"heading_drift_rad_per_m", variables_.odometry[1]},
+        {"yaw_gain_correction", variables_.odometry[2]}};
+    report["scale_fixed_by"] = Refining() && last_floor_hits_ > 0
+                                   ? "floor hits"
+                                   : "motion model prior";
     for (const auto& [stage, seconds] : stage_seconds_) {
       report["seconds"][stage] = seconds;
     }

@@ -1,9 +1,9 @@
 #pragma once
 
-#include <string>
-
 #include "backend/output/smoothing_result.h"
 #include "backend/stripe_slam/stripe_slam_options.h"
+
+#include <string>
 
 namespace stripeslam {
 

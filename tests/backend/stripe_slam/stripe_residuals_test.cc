@@ -1,11 +1,11 @@
 #include "backend/stripe_slam/stripe_residuals.h"
 
-#include <memory>
+#include "backend/stripe_slam/point_associations.h"
+#include "tests/support/sample_run.h"
 
 #include <gtest/gtest.h>
 
-#include "backend/stripe_slam/point_associations.h"
-#include "tests/support/sample_run.h"
+#include <memory>
 
 namespace stripeslam {
 namespace {
@@ -30,8 +30,9 @@ StripeObservation MakeObservation(const StripeGeometry& geometry,
   // scaled, then normalize (any ray whose t > 0 works).
   const LaserPlaned& plane = geometry.laser.nominal();
   const double z = 1.0;
-  const double y = -(plane.normal.x() * ray_x + plane.normal.z() * z + plane.d * 3.0) /
-                   plane.normal.y();
+  const double y =
+      -(plane.normal.x() * ray_x + plane.normal.z() * z + plane.d * 3.0) /
+      plane.normal.y();
   obs.ray_in_cam = Eigen::Vector3d(ray_x, y, z).normalized();
   return obs;
 }
@@ -58,7 +59,6 @@ TEST(StripeResiduals, PointToLineIsZeroForTheSamePointAndOneSigmaPerSigma) {
   pose_b[1] += 0.003;
   ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
   EXPECT_NEAR(residual, -1.0, 1e-6);
-
 }
 
 TEST(StripeResiduals, FloorHitMeasuresHeight) {

@@ -1,14 +1,14 @@
 #include "backend/stripe_slam/stripe_smoother.h"
 
-#include <filesystem>
-#include <fstream>
-
-#include <gtest/gtest.h>
-
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
 #include "simulation/simulate_run.h"
 #include "tests/support/sample_run.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 
 namespace stripeslam {
 namespace {
