@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -106,6 +107,42 @@ bool FactStartsWith(const InspectSummary& summary,
   return false;
 }
 
+// A whitespace-separated table of numbers (e.g. the Plaza range-only data
+// of GTSAM's examples): rows, columns and the first column's span.
+bool InspectNumericTable(const std::string& path, InspectSummary* summary) {
+  std::ifstream in(path);
+  std::string line;
+  size_t rows = 0, columns = 0;
+  double first = 0, last = 0;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::vector<double> values;
+    std::string token;
+    while (fields >> token) {
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0') return false;
+      values.push_back(v);
+    }
+    if (values.empty()) continue;
+    if (columns == 0) columns = values.size();
+    if (values.size() != columns) return false;
+    if (rows == 0) first = values[0];
+    last = values[0];
+    ++rows;
+  }
+  if (rows == 0) return false;
+  summary->kind = "numeric-table";
+  summary->facts = {
+      {"rows", std::to_string(rows)},
+      {"columns", std::to_string(columns)},
+      {"first column", Format("%.6g", first) + " .. " + Format("%.6g", last)}};
+  summary->problems.push_back(
+      "not a run, log or graph: only summarized (stripeslam does not smooth "
+      "numeric tables)");
+  return true;
+}
+
 // Pose graphs by extension (.g2o, .graph) or by a first tag of theirs;
 // everything else is read as a CARMEN log, whose reader says clearly when
 // it is not one.
@@ -159,11 +196,24 @@ InspectSummary InspectInput(const std::string& path) {
       throw InputError(path, 0, "no such file or folder");
     } else if (LooksLikePoseGraph(path)) {
       summary.kind = "pose-graph";
-      summary.facts = InspectPoseGraphFile(path);
+      try {
+        summary.facts = InspectPoseGraphFile(path);
+      } catch (const InputError& as_g2o) {
+        // iSAM files use TORO's tags with square-root information.
+        try {
+          summary.facts =
+              InspectPoseGraphFile(path, PoseGraphFileFormat::kIsam);
+          summary.facts.insert(summary.facts.begin(),
+                               {"read as", "iSAM (square-root information)"});
+        } catch (const InputError&) {
+          throw as_g2o;
+        }
+      }
       if (FactIs(summary, "vertices", "0") && FactIs(summary, "edges", "0")) {
         throw InputError(
             path, 0, "no VERTEX/EDGE lines: not a g2o or TORO graph");
       }
+    } else if (InspectNumericTable(path, &summary)) {
     } else {
       summary.kind = "carmen-log";
       summary.facts = InspectCarmenLog(path);
