@@ -190,8 +190,10 @@ Solved Solve(const PinholeCamera& camera,
   solved.stripe_rms = rms(stripe_ids, stripe_sigma);
   if (covariance) {
     ceres::Covariance::Options cov_options;
-    cov_options.algorithm_type = ceres::DENSE_SVD;
-    cov_options.null_space_rank = -1;
+    // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's
+    // BDCSVD with other alignment settings than ours, which ASan reports as
+    // a bad free. The priors keep the Jacobian full rank.
+    cov_options.algorithm_type = ceres::SPARSE_QR;
     cov_options.min_reciprocal_condition_number = 1e-12;
     ceres::Covariance cov(cov_options);
     const std::vector<std::pair<const double*, const double*>> blocks = {

@@ -19,7 +19,10 @@ WeightedPoints2D VoxelFilter(const WeightedPoints2D& points,
         static_cast<int64_t>(std::floor(p.point.x() / cell_meters));
     const int64_t iy =
         static_cast<int64_t>(std::floor(p.point.y() / cell_meters));
-    if (seen.insert((ix << 32) ^ (iy & 0xffffffffLL)).second) kept.push_back(p);
+    // Shift as unsigned: a left shift of a negative signed value is UB.
+    const uint64_t key = (static_cast<uint64_t>(ix) << 32) ^
+                         (static_cast<uint64_t>(iy) & 0xffffffffULL);
+    if (seen.insert(static_cast<int64_t>(key)).second) kept.push_back(p);
   }
   return kept;
 }

@@ -39,7 +39,9 @@ class PointGrid {
     return static_cast<int64_t>(std::floor(v / cell_m_));
   }
   static int64_t Pack(int64_t x, int64_t y) {
-    return (x << 32) ^ (y & 0xffffffff);
+    // Shift as unsigned: a left shift of a negative signed value is UB.
+    return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
+                                (static_cast<uint64_t>(y) & 0xffffffffULL));
   }
   int64_t Key(const Eigen::Vector2d& p) const {
     return Pack(Cell(p.x()), Cell(p.y()));

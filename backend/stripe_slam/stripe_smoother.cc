@@ -641,8 +641,10 @@ class StripeSmoother {
     }
     AddPriors(&problem);
     ceres::Covariance::Options covariance_options;
-    covariance_options.algorithm_type = ceres::DENSE_SVD;
-    covariance_options.null_space_rank = -1;
+    // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's
+    // BDCSVD with other alignment settings than ours, which ASan reports as
+    // a bad free. The priors keep the Jacobian full rank.
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);
     std::vector<std::pair<const double*, const double*>> blocks = {
         {laser, laser}, {mount, mount}, {ground, ground}};
