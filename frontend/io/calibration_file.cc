@@ -233,7 +233,7 @@ YAML::Node Prior(const YAML::Node& section) {
 
 }  // namespace
 
-CalibrationFile ReadCalibrationFile(const std::string& path) {
+static CalibrationFile ReadCalibrationFileOrThrowYaml(const std::string& path) {
   if (!std::filesystem::exists(path)) {
     throw InputError(path, 0, "calibration file is missing");
   }
@@ -285,6 +285,17 @@ CalibrationFile ReadCalibrationFile(const std::string& path) {
     }
   }
   return file;
+}
+
+CalibrationFile ReadCalibrationFile(const std::string& path) {
+  // A section of the wrong shape (a scalar `prior:`, a list for a mapping)
+  // makes yaml-cpp throw from deep inside; name the file and line instead.
+  try {
+    return ReadCalibrationFileOrThrowYaml(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(
+        path, e.mark.line + 1, "unexpected YAML structure: " + e.msg);
+  }
 }
 
 std::string FormatCalibrationFile(const CalibrationFile& file) {
