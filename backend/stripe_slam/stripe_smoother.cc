@@ -426,45 +426,12 @@ class StripeSmoother {
           variables_.poses[closure.a].data(),
           variables_.poses[closure.b].data());
     }
-    // Point-to-line associations: robust.
+    // Point-to-line associations and floor hits: robust.
     ceres::CauchyLoss point_loss(options_.robust_scale);
-    for (const PointAssociation& a : associations) {
-      const StripeObservation* oa = &observations_[a.a];
-      const StripeObservation* ob = &observations_[a.b];
-      if (oa->submap == ob->submap) {
-        problem.AddResidualBlock(SameSubmapPointToLineResidual::Create(
-                                     &geometry_, oa, ob, a.normal, a.sigma_m),
-                                 &point_loss,
-                                 variables_.poses[oa->submap].data(),
-                                 laser,
-                                 mount,
-                                 ground,
-                                 odometry);
-      } else {
-        problem.AddResidualBlock(PointToLineResidual::Create(
-                                     &geometry_, oa, ob, a.normal, a.sigma_m),
-                                 &point_loss,
-                                 variables_.poses[oa->submap].data(),
-                                 variables_.poses[ob->submap].data(),
-                                 laser,
-                                 mount,
-                                 ground,
-                                 odometry);
-      }
-    }
-    // Floor hits: the metric anchor.
-    if (Refining()) {
-      for (size_t i = 0; i < observations_.size(); ++i) {
-        if (!floor[i]) continue;
-        problem.AddResidualBlock(
-            FloorHitResidual::Create(
-                &geometry_, &observations_[i], options_.floor_sigma_m),
-            &point_loss,
-            laser,
-            mount,
-            ground);
-      }
-    }
+    AddMeasurementResiduals(associations,
+                            Refining() ? floor : std::vector<bool>(),
+                            &point_loss,
+                            &problem);
     AddPriors(&problem);
     BoundToPriors(&problem);
     if (!Refining()) {
@@ -527,6 +494,55 @@ class StripeSmoother {
           1,
           o.prior_heading_drift_rad_per_m);
     bound(variables_.odometry.data(), odometry_mean, 2, o.prior_yaw_gain);
+  }
+
+  // The point-to-line residuals of `associations` and a floor-hit residual
+  // for every observation marked in `floor` (may be empty), with `loss`
+  // (null: plain squares). Shared by the solve and the covariance problem.
+  void AddMeasurementResiduals(
+      const std::vector<PointAssociation>& associations,
+      const std::vector<bool>& floor,
+      ceres::LossFunction* loss,
+      ceres::Problem* problem) {
+    double* laser = variables_.laser.data();
+    double* mount = variables_.mount.data();
+    double* ground = variables_.ground.data();
+    double* odometry = variables_.odometry.data();
+    for (const PointAssociation& a : associations) {
+      const StripeObservation* oa = &observations_[a.a];
+      const StripeObservation* ob = &observations_[a.b];
+      double* pose_a = variables_.poses[oa->submap].data();
+      if (oa->submap == ob->submap) {
+        problem->AddResidualBlock(SameSubmapPointToLineResidual::Create(
+                                      &geometry_, oa, ob, a.normal, a.sigma_m),
+                                  loss,
+                                  pose_a,
+                                  laser,
+                                  mount,
+                                  ground,
+                                  odometry);
+      } else {
+        problem->AddResidualBlock(PointToLineResidual::Create(
+                                      &geometry_, oa, ob, a.normal, a.sigma_m),
+                                  loss,
+                                  pose_a,
+                                  variables_.poses[ob->submap].data(),
+                                  laser,
+                                  mount,
+                                  ground,
+                                  odometry);
+      }
+    }
+    for (size_t i = 0; i < floor.size(); ++i) {
+      if (!floor[i]) continue;
+      problem->AddResidualBlock(
+          FloorHitResidual::Create(
+              &geometry_, &observations_[i], options_.floor_sigma_m),
+          loss,
+          laser,
+          mount,
+          ground);
+    }
   }
 
   void AddPriors(ceres::Problem* problem) {
@@ -605,40 +621,7 @@ class StripeSmoother {
     }
     problem.AddParameterBlock(variables_.odometry.data(), 3);
     problem.SetParameterBlockConstant(variables_.odometry.data());
-    for (const PointAssociation& a : associations) {
-      const StripeObservation* oa = &observations_[a.a];
-      const StripeObservation* ob = &observations_[a.b];
-      if (oa->submap == ob->submap) {
-        problem.AddResidualBlock(SameSubmapPointToLineResidual::Create(
-                                     &geometry_, oa, ob, a.normal, a.sigma_m),
-                                 nullptr,
-                                 variables_.poses[oa->submap].data(),
-                                 laser,
-                                 mount,
-                                 ground,
-                                 variables_.odometry.data());
-      } else {
-        problem.AddResidualBlock(PointToLineResidual::Create(
-                                     &geometry_, oa, ob, a.normal, a.sigma_m),
-                                 nullptr,
-                                 variables_.poses[oa->submap].data(),
-                                 variables_.poses[ob->submap].data(),
-                                 laser,
-                                 mount,
-                                 ground,
-                                 variables_.odometry.data());
-      }
-    }
-    for (size_t i = 0; i < observations_.size(); ++i) {
-      if (!floor[i]) continue;
-      problem.AddResidualBlock(
-          FloorHitResidual::Create(
-              &geometry_, &observations_[i], options_.floor_sigma_m),
-          nullptr,
-          laser,
-          mount,
-          ground);
-    }
+    AddMeasurementResiduals(associations, floor, nullptr, &problem);
     AddPriors(&problem);
     ceres::Covariance::Options covariance_options;
     // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's
