@@ -18,6 +18,7 @@ add_library(stripeslam_frontend STATIC
   range/horizon.cc
   range/range_model.cc
   range/triangulation_range_model.cc
+  stripe/hough_stripe_extractor.cc
   stripe/stripe_detector.cc
   stripe/stripe_scan.cc
   util/progress.cc

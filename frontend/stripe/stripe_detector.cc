@@ -207,10 +207,13 @@ int StripeDetector::DetectColumn(
       continue;
     }
     double row = peak_row;
-    const bool plateau = peak_row == 0 || peak_row == height - 1 ||
-                         brightness[peak_row - 1] == brightness[peak_row] ||
-                         brightness[peak_row + 1] == brightness[peak_row];
-    if (plateau) {
+    if (FitRow(column, peak_row, fwhm, &row)) {
+      // The Gaussian fit took it.
+    } else if (const bool plateau =
+                   peak_row == 0 || peak_row == height - 1 ||
+                   brightness[peak_row - 1] == brightness[peak_row] ||
+                   brightness[peak_row + 1] == brightness[peak_row];
+               plateau) {
       row = 0.5 * (left_edge + right_edge);
     } else {
       const double a = brightness[peak_row - 1] - background;
@@ -242,6 +245,134 @@ int StripeDetector::DetectColumn(
     ++num_valid;
   }
   return num_valid;
+}
+
+bool StripeDetector::FitRow(int column,
+                            int centre,
+                            double fwhm,
+                            double* row) const {
+  const int height = height_;
+  const int16_t* dominance =
+      dominance_.data() + static_cast<size_t>(column) * height;
+  const int16_t* brightness =
+      brightness_.data() + static_cast<size_t>(column) * height;
+  const bool primary = options_.color.bgr_channel >= 0;
+  const int half = std::clamp(static_cast<int>(std::ceil(fwhm)), 2, 6);
+  const double relative2 =
+      options_.fit_relative_noise * options_.fit_relative_noise;
+  const double noise2 = options_.fit_noise_dn * options_.fit_noise_dn;
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    // Background: a line through two rows each side beyond the window.
+    const int top = centre - half - 2, bottom = centre + half + 2;
+    if (top < 0 || bottom >= height) return false;
+    const double background_top = 0.5 * (dominance[top] + dominance[top + 1]);
+    const double background_bottom =
+        0.5 * (dominance[bottom] + dominance[bottom - 1]);
+    const double slope = (background_bottom - background_top) / (2 * half + 3);
+    const double background = 0.5 * (background_top + background_bottom);
+    double peak = 0;
+    for (int x = -half; x <= half; ++x) {
+      peak = std::max(peak, dominance[centre + x] - background - slope * x);
+    }
+    const double floor = std::max(2.0 * options_.fit_noise_dn, 0.05 * peak);
+    // Weighted sums for ln y = a + b x + c x^2.
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, t0 = 0, t1 = 0, t2 = 0;
+    int used = 0, used_above = 0, used_below = 0;
+    for (int x = -half; x <= half; ++x) {
+      const int v = centre + x;
+      // Primary colours: laser channel = (S + D) / 2.
+      if (primary &&
+          brightness[v] + dominance[v] >= 2 * options_.saturation_level) {
+        continue;
+      }
+      const double y = dominance[v] - background - slope * x;
+      if (y <= floor) continue;
+      const double w = y * y / (relative2 * y * y + noise2);
+      const double l = std::log(y);
+      const double x2 = double(x) * x;
+      s0 += w;
+      s1 += w * x;
+      s2 += w * x2;
+      s3 += w * x2 * x;
+      s4 += w * x2 * x2;
+      t0 += w * l;
+      t1 += w * l * x;
+      t2 += w * l * x2;
+      ++used;
+      used_above += x < 0;
+      used_below += x > 0;
+    }
+    if (used < 3 || used_above == 0 || used_below == 0) return false;
+    // Cramer's rule on the 3x3 normal equations.
+    const double det = s0 * (s2 * s4 - s3 * s3) - s1 * (s1 * s4 - s3 * s2) +
+                       s2 * (s1 * s3 - s2 * s2);
+    if (!(std::abs(det) > 1e-12)) return false;
+    const double b = (s0 * (t1 * s4 - s3 * t2) - t0 * (s1 * s4 - s3 * s2) +
+                      s2 * (s1 * t2 - t1 * s2)) /
+                     det;
+    const double c = (s0 * (s2 * t2 - t1 * s3) - s1 * (s1 * t2 - t1 * s2) +
+                      t0 * (s1 * s3 - s2 * s2)) /
+                     det;
+    if (!(c < 0)) return false;
+    const double offset = -b / (2 * c);
+    if (!(std::abs(offset) <= 1.5)) return false;
+    if (iteration == 0 && std::abs(offset) > 0.5) {
+      // Recentre the window on the fit and fit again.
+      centre += static_cast<int>(std::lround(offset));
+      continue;
+    }
+    *row = centre + offset;
+    return true;
+  }
+  return false;
+}
+
+void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
+  const int half = options_.smoothing_half_columns;
+  std::vector<StripeDetection>& detections = result->detections;
+  const int n = static_cast<int>(detections.size());
+  if (half <= 0 || n < 3) return;
+  const double max_step =
+      options_.max_row_step_px * height_ / options_.reference_height_px;
+  smoothed_rows_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    smoothed_rows_[i] = detections[i].v;
+    // Neighbours: consecutive columns, linked row to row.
+    int first = i, last = i;
+    while (first > 0 && i - first < half &&
+           detections[first - 1].column == detections[first].column - 1 &&
+           std::abs(detections[first - 1].v - detections[first].v) <=
+               max_step) {
+      --first;
+    }
+    while (last + 1 < n && last - i < half &&
+           detections[last + 1].column == detections[last].column + 1 &&
+           std::abs(detections[last + 1].v - detections[last].v) <= max_step) {
+      ++last;
+    }
+    // Symmetric about i, so the line's value at i is unbiased on a curve's
+    // straight stretches.
+    const int reach = std::min(i - first, last - i);
+    if (reach == 0) continue;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const int count = 2 * reach + 1;
+    for (int j = i - reach; j <= i + reach; ++j) {
+      const double x = j - i, y = detections[j].v;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double slope = (count * sxy - sx * sy) / (count * sxx - sx * sx);
+    const double intercept = (sy - slope * sx) / count;
+    bool straight = true;
+    for (int j = i - reach; j <= i + reach; ++j) {
+      const double residual = detections[j].v - (intercept + slope * (j - i));
+      straight &= std::abs(residual) <= options_.smoothing_max_residual_px;
+    }
+    if (straight) smoothed_rows_[i] = intercept;
+  }
+  for (int i = 0; i < n; ++i) detections[i].v = smoothed_rows_[i];
 }
 
 void StripeDetector::Detect(const cv::Mat& bgr,
@@ -316,6 +447,7 @@ void StripeDetector::Detect(const cv::Mat& bgr,
       }
     }
   }
+  SmoothAlongStripe(result);
 }
 
 }  // namespace stripeslam

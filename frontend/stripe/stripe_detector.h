@@ -35,6 +35,20 @@ struct StripeDetectorOptions {
   double max_row_step_px = 2.0;
   int min_segment_columns = 4;
   int max_candidates_per_column = 4;
+  // Subpixel row: a weighted Gaussian fit (least squares on the log of
+  // the background-subtracted colour dominance, clipped pixels left out).
+  // Each row's weight is 1 / var(log), var(log) = relative_noise^2 +
+  // (noise_dn / value)^2: laser speckle is relative, sensor noise absolute.
+  double fit_relative_noise = 0.2;
+  double fit_noise_dn = 3.0;
+  // Laser-channel values at or above this are clipped.
+  int saturation_level = 250;
+  // Along the stripe: each row is replaced by a line fitted through the
+  // rows of this many linked columns each side (averaging speckle that is
+  // independent per pixel), unless a neighbour departs from that line by
+  // more than smoothing_max_residual_px (a corner or a depth edge). 0: off.
+  int smoothing_half_columns = 3;
+  double smoothing_max_residual_px = 1.0;
 };
 
 // The stripe in one image column: (u, v) in pixels (u = column), quality in
@@ -95,6 +109,11 @@ class StripeDetector {
     int contrast = 0;
   };
   void ComputeSignals(const cv::Mat& bgr) const;
+  // The weighted Gaussian fit around `centre` of one column; false when
+  // too few rows are usable (then the caller falls back).
+  bool FitRow(int column, int centre, double fwhm, double* row) const;
+  // Along-stripe line fit over the accepted columns (see the options).
+  void SmoothAlongStripe(StripeDetections* result) const;
   // Stores the column's valid candidates, strongest first, and returns
   // their number; appends the invalid ones to `rejected`.
   int DetectColumn(int column,
@@ -112,6 +131,7 @@ class StripeDetector {
   mutable std::vector<int> num_candidates_;
   mutable std::vector<int> chosen_;  // per column: candidate index or -1
   mutable std::vector<uint8_t> accepted_;
+  mutable std::vector<double> smoothed_rows_;
 };
 
 }  // namespace stripeslam

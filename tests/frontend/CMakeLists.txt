@@ -14,6 +14,7 @@ stripeslam_add_test(NAME range_model_test
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME stripe_detector_test
   SRCS stripe/stripe_detector_test.cc stripe/synthetic_stripe.cc
+       stripe/hough_stripe_extractor_test.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME pose_graph_file_test
   SRCS io/pose_graph_file_test.cc
@@ -25,5 +26,10 @@ stripeslam_add_test(NAME motion_model_test
   SRCS odometry/motion_model_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME stripe_simulation_test
-  SRCS stripe/stripe_simulation_test.cc ../support/sample_run.cc
+  SRCS stripe/stripe_simulation_test.cc stripe/simulated_stripe_truth.cc
+       ../support/sample_run.cc
+  LINK_LIBS stripeslam_simulation stripeslam_frontend)
+stripeslam_add_benchmark(NAME stripe_benchmark
+  SRCS stripe_benchmark.cc stripe/simulated_stripe_truth.cc
+       ../support/sample_run.cc
   LINK_LIBS stripeslam_simulation stripeslam_frontend)

@@ -1,11 +1,10 @@
-// The front end on a simulated run against the simulator's truth: the true
+// The front end on simulated runs against the simulator's truth: the true
 // stripe row per column is where the true camera's ray meets the true
-// laser plane on the surface it hits.
-#include "frontend/io/calibration_file.h"
-#include "frontend/io/recorded_run.h"
-#include "frontend/range/range_model.h"
+// laser plane on the surface it hits (tests/frontend/stripe/
+// simulated_stripe_truth.h).
 #include "frontend/stripe/stripe_detector.h"
 #include "simulation/simulate_run.h"
+#include "tests/frontend/stripe/simulated_stripe_truth.h"
 #include "tests/support/sample_run.h"
 
 #include <gtest/gtest.h>
@@ -17,144 +16,193 @@
 namespace stripeslam {
 namespace {
 
-// f(v) = plane distance - surface distance along the ray of (u, v).
-double RayGap(const World& world,
-              const PinholeCamera& camera,
-              const LaserPlaned& plane,
-              const Rigid3d& world_from_cam,
-              double u,
-              double v,
-              RayHit* hit) {
-  const auto ray = camera.PixelRay(Eigen::Vector2d(u, v));
-  if (!ray) return NAN;
-  const double t_plane = -plane.d / plane.normal.dot(*ray);
-  *hit =
-      world.RayCast(world_from_cam.translation, world_from_cam.rotation * *ray);
-  if (!(t_plane > 0) || !std::isfinite(hit->t)) return NAN;
-  return t_plane - hit->t;
-}
+using testing::SimulatedStripeFrames;
+using testing::StripeScore;
 
-TEST(StripeOnSimulatedRun, MeetsAccuracyTargets) {
+SimulationOptions OptionsFromEnvironment(const char* scene, uint64_t seed) {
   SimulationOptions options;
   options.scene = std::getenv("STRIPESLAM_FE_SCENE") != nullptr
                       ? std::getenv("STRIPESLAM_FE_SCENE")
-                      : "loop";
-  options.seed = 23;
+                      : scene;
+  options.seed =
+      std::getenv("STRIPESLAM_FE_SEED") != nullptr
+          ? std::strtoull(std::getenv("STRIPESLAM_FE_SEED"), nullptr, 10)
+          : seed;
   options.frames = std::getenv("STRIPESLAM_FE_FRAMES") != nullptr
                        ? std::atoi(std::getenv("STRIPESLAM_FE_FRAMES"))
                        : 30;
-  const std::string dir = testing::TemporaryFolder("fe-sim") + "/run";
-  SimulationTruth truth;
-  SimulateRun(options, dir, &truth);
-  const RecordedRun run = ReadRecordedRun(dir);
-  const Scene scene = RunScene(options);
-  const CalibrationFile calibration = ReadCalibrationFile(TruthFilePath(dir));
-  const auto model = MakeRangeModel("triangulation", run, &calibration.values);
-  StripeDetectorOptions detector_options;
-  detector_options.color = LaserColor::Parse(run.laser.color);
-  const StripeDetector detector(detector_options);
-  const PinholeCamera& camera = truth.calibration.camera;
-  const LaserPlaned& plane = truth.calibration.laser_plane;
-  const Eigen::Vector3d bias = truth.calibration.ground_bias;
-
-  int visible = 0, found = 0, false_detections = 0, ranged = 0;
-  double row_squares = 0, range_squares = 0, row_sum = 0;
-  for (size_t frame = 0; frame < run.frames.size(); ++frame) {
-    std::string why;
-    const auto image = LoadFrameImage(run, frame, &why);
-    ASSERT_TRUE(image) << why;
-    const StripeDetections result = detector.Detect(*image);
-    const Rigid3d& world_from_cam = truth.world_from_camera[frame];
-    std::vector<double> true_row(camera.width, NAN);
-    for (int u = 0; u < camera.width; ++u) {
-      RayHit hit;
-      double previous =
-          RayGap(scene.world, camera, plane, world_from_cam, u, 0, &hit);
-      for (int v = 1; v < camera.height; ++v) {
-        const double gap =
-            RayGap(scene.world, camera, plane, world_from_cam, u, v, &hit);
-        if (std::isfinite(previous) && std::isfinite(gap) &&
-            (previous < 0) != (gap < 0)) {
-          double low = v - 1, high = v, low_gap = previous;
-          for (int i = 0; i < 40; ++i) {
-            const double middle = 0.5 * (low + high);
-            const double g = RayGap(
-                scene.world, camera, plane, world_from_cam, u, middle, &hit);
-            if ((g < 0) == (low_gap < 0)) {
-              low = middle;
-              low_gap = g;
-            } else {
-              high = middle;
-            }
-          }
-          const double row = 0.5 * (low + high);
-          RayGap(scene.world, camera, plane, world_from_cam, u, row, &hit);
-          // A real crossing, not a jump at an occluding edge.
-          if (std::abs(low_gap) < 1e-3 && hit.surface != RayHit::kNothing) {
-            true_row[u] = row;
-          }
-        }
-        previous = gap;
-      }
-      visible += !std::isnan(true_row[u]);
-    }
-    const SE2d& world_from_base = truth.world_from_base[frame];
-    BodyAttitude<double> reported = truth.body[frame];
-    reported.height += bias(0);
-    reported.pitch += bias(1);
-    reported.roll += bias(2);
-    for (const StripeDetection& d : result.detections) {
-      const double row = true_row[d.column];
-      if (std::isnan(row) || std::abs(d.v - row) > 1.0) {
-        ++false_detections;
-        continue;
-      }
-      ++found;
-      row_squares += (d.v - row) * (d.v - row);
-      row_sum += d.v - row;
-      // Range: the detected pixel through the true model vs the true point.
-      RangeMeasurement m;
-      RayHit hit;
-      RayGap(scene.world, camera, plane, world_from_cam, d.column, row, &hit);
-      const Eigen::Vector2d true_xy =
-          world_from_base.inverse() *
-          Eigen::Vector2d(hit.point_in_world.x(), hit.point_in_world.y());
-      if (true_xy.norm() < 0.25 || true_xy.norm() > 0.9) continue;
-      if (!model->Measure(
-              truth.joints[frame], reported, Eigen::Vector2d(d.u, d.v), &m)) {
-        continue;
-      }
-      ++ranged;
-      range_squares += (m.xy_in_base - true_xy).squaredNorm();
-    }
+  if (std::getenv("STRIPESLAM_FE_JPEG") != nullptr) {
+    options.jpeg_quality = std::atoi(std::getenv("STRIPESLAM_FE_JPEG"));
   }
-  const double detected = double(found) / std::max(1, visible);
-  const double false_rate =
-      double(false_detections) / std::max(1, found + false_detections);
-  const double row_rms = std::sqrt(row_squares / std::max(1, found));
-  const double range_rms_mm =
-      1e3 * std::sqrt(range_squares / std::max(1, ranged));
+  if (std::getenv("STRIPESLAM_FE_DISTRACTORS") != nullptr) {
+    options.distractors = true;
+  }
+  // Diagnosis: switch the simulator's error sources off one by one.
+  if (std::getenv("STRIPESLAM_FE_SPECKLE") != nullptr) {
+    options.render.speckle = std::atof(std::getenv("STRIPESLAM_FE_SPECKLE"));
+  }
+  if (std::getenv("STRIPESLAM_FE_NOISE") != nullptr) {
+    options.render.sensor_noise = std::atof(std::getenv("STRIPESLAM_FE_NOISE"));
+  }
+  if (std::getenv("STRIPESLAM_FE_NO_BLUR") != nullptr) {
+    options.motion_blur = false;
+  }
+  options.quiet = true;
+  return options;
+}
+
+// The naive baseline of issue 4: per column the argmax of red minus the
+// brighter other channel, refined by a 3-point parabola.
+std::vector<StripeDetection> NaiveArgmax(const cv::Mat& bgr, int min_value) {
+  std::vector<StripeDetection> result;
+  for (int u = 0; u < bgr.cols; ++u) {
+    int best = -1, best_value = min_value;
+    const auto value = [&](int v) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      return int(p[2]) - std::max(int(p[0]), int(p[1]));
+    };
+    for (int v = 0; v < bgr.rows; ++v) {
+      if (value(v) > best_value) {
+        best_value = value(v);
+        best = v;
+      }
+    }
+    if (best < 0) continue;
+    double row = best;
+    if (best > 0 && best + 1 < bgr.rows) {
+      const double a = value(best - 1), b = value(best), c = value(best + 1);
+      const double denominator = a - 2 * b + c;
+      if (denominator < 0) row += 0.5 * (a - c) / denominator;
+    }
+    result.push_back({u, double(u), row, 1.0});
+  }
+  return result;
+}
+
+void Print(const char* label, const StripeScore& s) {
+  std::printf(
+      "  %-28s visible %6d detected %6.2f%% false %5.2f%% row RMS %.3f px "
+      "bias %+.3f range RMS %6.2f mm (%d pts)\n",
+      label,
+      s.visible,
+      100 * s.DetectedFraction(),
+      100 * s.FalseFraction(),
+      s.RowRms(),
+      s.RowBias(),
+      s.RangeRmsMm(),
+      s.ranged);
+}
+
+StripeScore Evaluate(const SimulatedStripeFrames& frames,
+                     const StripeDetector& detector) {
+  StripeScore total;
+  for (size_t frame = 0; frame < frames.images.size(); ++frame) {
+    total.Add(ScoreFrame(
+        frames, frame, detector.Detect(frames.images[frame]).detections));
+  }
+  return total;
+}
+
+// Breakdowns for diagnosis, run with STRIPESLAM_FE_DIAG=1.
+TEST(StripeOnSimulatedRun, Diagnostics) {
+  if (std::getenv("STRIPESLAM_FE_DIAG") == nullptr) {
+    GTEST_SKIP() << "set STRIPESLAM_FE_DIAG=1 for the breakdown";
+  }
+  const SimulationOptions options = OptionsFromEnvironment("loop", 23);
+  const SimulatedStripeFrames frames = testing::MakeSimulatedStripeFrames(
+      options, testing::TemporaryFolder("fe-diag") + "/run");
+  StripeDetectorOptions detector_options;
+  detector_options.color = LaserColor::Parse(frames.run.laser.color);
+  if (std::getenv("STRIPESLAM_FE_SMOOTH") != nullptr) {
+    detector_options.smoothing_half_columns =
+        std::atoi(std::getenv("STRIPESLAM_FE_SMOOTH"));
+  }
+  if (std::getenv("STRIPESLAM_FE_SMOOTH_RESIDUAL") != nullptr) {
+    detector_options.smoothing_max_residual_px =
+        std::atof(std::getenv("STRIPESLAM_FE_SMOOTH_RESIDUAL"));
+  }
+  if (std::getenv("STRIPESLAM_FE_RELNOISE") != nullptr) {
+    detector_options.fit_relative_noise =
+        std::atof(std::getenv("STRIPESLAM_FE_RELNOISE"));
+  }
+  const StripeDetector detector(detector_options);
+  StripeScore all, no_edges, naive, at_truth;
+  int missed[4] = {0, 0, 0, 0}, missed_near_edge = 0;
+  for (size_t frame = 0; frame < frames.images.size(); ++frame) {
+    const StripeDetections result = detector.Detect(frames.images[frame]);
+    const auto& detections = result.detections;
+    // Why a visible column was missed: the reason of a rejected candidate
+    // within 1 px of the truth, or none found.
+    std::vector<char> hit(frames.true_rows[frame].size(), 0);
+    for (const StripeDetection& d : detections) {
+      const double row = frames.true_rows[frame][d.column];
+      if (!std::isnan(row) && std::abs(d.v - row) <= 1) hit[d.column] = 1;
+    }
+    for (size_t u = 0; u < hit.size(); ++u) {
+      const double row = frames.true_rows[frame][u];
+      if (std::isnan(row) || hit[u]) continue;
+      int reason = 3;
+      for (const RejectedCandidate& r : result.rejected) {
+        if (r.column == int(u) && std::abs(r.v - row) <= 1) reason = r.reason;
+      }
+      ++missed[reason];
+      if (frames.true_columns[frame][u].near_depth_edge) ++missed_near_edge;
+    }
+    const StripeScore s = ScoreFrame(frames, frame, detections);
+    all.Add(s);
+    no_edges.Add(ScoreFrame(frames, frame, detections, true));
+    naive.Add(ScoreFrame(frames, frame, NaiveArgmax(frames.images[frame], 10)));
+    std::vector<StripeDetection> truth;
+    for (size_t u = 0; u < frames.true_rows[frame].size(); ++u) {
+      const double row = frames.true_rows[frame][u];
+      if (!std::isnan(row)) truth.push_back({int(u), double(u), row, 1.0});
+    }
+    at_truth.Add(ScoreFrame(frames, frame, truth));
+  }
+  std::printf("scene %s seed %d, %zu frames\n",
+              options.scene.c_str(),
+              int(options.seed),
+              frames.images.size());
+  Print("detector", all);
+  Print("detector, no depth edges", no_edges);
+  Print("naive argmax + parabola", naive);
+  Print("true rows (model check)", at_truth);
+  std::printf(
+      "  missed: weak %d, width %d, continuity %d, no candidate %d; near a "
+      "depth edge %d\n",
+      missed[0],
+      missed[1],
+      missed[2],
+      missed[3],
+      missed_near_edge);
+}
+
+// Issue 4's floors on seeds and scenes the detector was not tuned on.
+TEST(StripeOnSimulatedRun, MeetsAccuracyTargets) {
+  const SimulationOptions options = OptionsFromEnvironment("loop", 23);
+  const SimulatedStripeFrames frames = testing::MakeSimulatedStripeFrames(
+      options, testing::TemporaryFolder("fe-sim") + "/run");
+  StripeDetectorOptions detector_options;
+  detector_options.color = LaserColor::Parse(frames.run.laser.color);
+  const StripeScore s = Evaluate(frames, StripeDetector(detector_options));
   std::printf(
       "scene %s seed %d, %zu frames: visible columns %d, detected %.2f%%, "
       "false %.2f%%, row RMS %.3f px, range RMS %.2f mm over %d points "
       "(0.25-0.9 m), mean row error %+.3f px\n",
       options.scene.c_str(),
       int(options.seed),
-      run.frames.size(),
-      visible,
-      100 * detected,
-      100 * false_rate,
-      row_rms,
-      range_rms_mm,
-      ranged,
-      row_sum / std::max(1, found));
-  // Targets of issue 4: >= 99 %, <= 0.5 %, <= 0.1 px, <= 3 mm. Measured
-  // (docs/results.md): ~98.8 %, 0.1 %, 0.26 px, 9 mm. These bounds guard
-  // against regressions until the detector meets the targets.
-  EXPECT_GE(detected, 0.97);
-  EXPECT_LE(false_rate, 0.005);
-  EXPECT_LE(row_rms, 0.35);
-  EXPECT_LE(range_rms_mm, 12.0);
+      frames.images.size(),
+      s.visible,
+      100 * s.DetectedFraction(),
+      100 * s.FalseFraction(),
+      s.RowRms(),
+      s.RangeRmsMm(),
+      s.ranged,
+      s.RowBias());
+  EXPECT_GE(s.DetectedFraction(), 0.98);
+  EXPECT_LE(s.FalseFraction(), 0.005);
+  EXPECT_LE(s.RowRms(), 0.1);
+  EXPECT_LE(s.RangeRmsMm(), 4.0);
 }
 
 }  // namespace
