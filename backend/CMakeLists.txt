@@ -18,8 +18,11 @@ add_library(stripeslam_backend STATIC
   evaluation/groundtruth_metric.cc
   evaluation/relation_metric.cc
   evaluation/trajectory_lookup.cc
+  map/map_reader.cc
   map/occupancy_grid.cc
+  map/stripe_map_points.cc
   output/map_files.cc
+  output/output_options_yaml.cc
   output/output_writer.cc
   output/point_cloud_file.cc
   output/saved_result.cc

@@ -2,8 +2,12 @@
 // `stripeslam smooth --out OUT` from OUT/result/, without solving again
 // (another resolution, only some formats, or the PLY point cloud).
 #include "apps/command_registry.h"
+#include "backend/output/output_options_yaml.h"
 #include "backend/output/output_writer.h"
 #include "backend/output/saved_result.h"
+#include "frontend/io/input_error.h"
+
+#include <yaml-cpp/yaml.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -23,10 +27,28 @@ struct ExportArgs {
   std::string format = "all";
 };
 
+// The global --config FILE's output: section (grid model, PNG size), or
+// the defaults.
+OutputOptions ConfigOutputOptions() {
+  const std::string& config = Globals().config_file;
+  if (config.empty()) return OutputOptions();
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(config);
+  } catch (const YAML::Exception& error) {
+    throw InputError(config,
+                     error.mark.is_null() ? 0 : error.mark.line + 1,
+                     std::string("cannot read the YAML: ") + error.msg);
+  }
+  return LoadOutputOptions(node.IsMap() ? node["output"] : YAML::Node(),
+                           config);
+}
+
 int RunExport(const ExportArgs& args) {
   const nlohmann::json render =
       ReadSavedManifest(args.out).value("render", nlohmann::json::object());
-  OutputOptions options;
+  // The map is drawn as `smooth` drew it (manifest), unless told otherwise.
+  OutputOptions options = ConfigOutputOptions();
   options.resolution_meters = args.resolution_meters.value_or(
       render.value("resolution_meters", options.resolution_meters));
   options.max_range_meters = args.max_range_meters.value_or(

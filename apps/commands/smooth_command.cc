@@ -4,6 +4,7 @@
 #include "apps/command_registry.h"
 #include "backend/laser_slam/carmen_pipeline.h"
 #include "backend/laser_slam/laser_slam_options.h"
+#include "backend/output/output_options_yaml.h"
 #include "backend/output/output_writer.h"
 #include "backend/report/html_report.h"
 #include "backend/stripe_slam/stripe_smoother.h"
@@ -16,13 +17,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace stripeslam {
 namespace {
 
 struct SmoothArgs {
   std::string input, output, config;
-  double resolution_meters = 0.05;
+  std::optional<double> resolution_meters;  // unset: output.resolution_meters
   std::string calibration_mode, range_model, calibration_file, motion_file;
 };
 
@@ -49,10 +51,14 @@ int SmoothRun(const SmoothArgs& args, const std::string& config) {
     options.calibration_file = args.calibration_file;
   if (!args.motion_file.empty()) options.motion_file = args.motion_file;
   options.threads = std::max(1, Globals().threads);
+  // Checked before the solve, so a bad output: section fails fast.
+  OutputOptions output_options =
+      LoadOutputOptions(node ? node["output"] : YAML::Node(), config);
+  if (args.resolution_meters) {
+    output_options.resolution_meters = *args.resolution_meters;
+  }
   SmoothingResult result = SmoothRecordedRun(args.input, options);
   result.report["config"] = config;
-  OutputOptions output_options;
-  output_options.resolution_meters = args.resolution_meters;
   OutputSummary summary;
   WriteSmoothingOutputs(result, args.output, output_options, &summary);
   WriteHtmlReport(result, args.output);
@@ -105,6 +111,17 @@ int RunSmooth(const SmoothArgs& args) {
   LaserSlamOptions options = LoadOptions(config);
   options.quiet = options.quiet || Globals().quiet;
   options.num_threads = std::max(1, Globals().threads);
+  // The config's output: section (checked before the solve); the laser's
+  // usable range unless it sets max_range_meters; --resolution over both.
+  const YAML::Node node = LoadConfigNode(config);
+  const YAML::Node output = node ? node["output"] : YAML::Node();
+  OutputOptions output_options = LoadOutputOptions(output, config);
+  if (!(output && output.IsMap() && output["max_range_meters"])) {
+    output_options.max_range_meters = options.max_usable_range_meters;
+  }
+  if (args.resolution_meters) {
+    output_options.resolution_meters = *args.resolution_meters;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   const CarmenLog log = ReadCarmenLog(args.input);
@@ -119,9 +136,6 @@ int RunSmooth(const SmoothArgs& args) {
   result.report["timings"]["read_seconds"] = read_seconds;
   result.report["config"] = config;
 
-  OutputOptions output_options;
-  output_options.resolution_meters = args.resolution_meters;
-  output_options.max_range_meters = options.max_usable_range_meters;
   OutputSummary summary;
   WriteSmoothingOutputs(result, args.output, output_options, &summary);
   WriteHtmlReport(result, args.output);
@@ -155,9 +169,9 @@ CommandRunner AddSmooth(CLI::App* parent) {
                   "YAML options (laser_slam: keys of docs/laser_slam.md)");
   sub->add_option("--resolution",
                   args->resolution_meters,
-                  "Occupancy grid cell size [m]")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
+                  "Occupancy grid cell size [m] (default: the config's "
+                  "output.resolution_meters, 0.05)")
+      ->check(CLI::Range(0.01, 1.0));
   sub->add_option("--calibration",
                   args->calibration_mode,
                   "Recorded runs: refine (default) or fixed laser plane, "

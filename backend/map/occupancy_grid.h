@@ -10,13 +10,14 @@
 
 namespace stripeslam {
 
-// How scans update the grid. The defaults are OctoMap's sensor model
-// (docs/formats.md says why): one hit makes a cell occupied, about four
-// misses make it free, and the clamps keep every cell able to change its
-// mind within a few scans.
+// How scans update the grid (docs/formats.md says why): two hits make a
+// cell occupied (one stray hit stays below map_server's 0.65: a cell
+// behind a wall is never crossed by a ray that could clear it), about four
+// misses make it free, and the clamps (OctoMap's) keep every cell able to
+// change its mind within a few scans.
 struct OccupancyGridOptions {
   double resolution_meters = 0.05;
-  double hit_probability = 0.7;   // P(occupied | ray ends in the cell)
+  double hit_probability = 0.64;  // P(occupied | ray ends in the cell)
   double miss_probability = 0.4;  // P(occupied | ray passes through)
   double min_probability = 0.12;  // clamps of the stored estimate
   double max_probability = 0.97;

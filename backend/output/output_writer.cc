@@ -9,9 +9,12 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace stripeslam {
 namespace {
@@ -53,6 +56,58 @@ bool IsAll(const std::string& list) {
   return list.find("all") != std::string::npos;
 }
 
+// Every file WriteSmoothingOutputs may write into OUT, with its format.
+const std::vector<std::pair<std::string, std::string>>& OutputFiles() {
+  static const std::vector<std::pair<std::string, std::string>> files = {
+      {"map.pgm", "pgm"},
+      {"map.yaml", "pgm"},
+      {"map.png", "png"},
+      {"trajectory.csv", "csv"},
+      {"trajectory.tum", "tum"},
+      {"graph.g2o", "g2o"},
+      {"points.ply", "ply"},
+      {"calibration.yaml", "calibration"},
+      {"report.json", "report"}};
+  return files;
+}
+
+// The output files of an earlier run in `out_dir`: those its report.json
+// lists, or every known output name when it holds a saved result
+// (result/manifest.json). A file of another program is never among them.
+std::set<std::string> EarlierOutputs(const std::filesystem::path& out_dir) {
+  std::set<std::string> earlier;
+  std::error_code error;
+  if (std::filesystem::is_regular_file(out_dir / "result" / "manifest.json",
+                                       error)) {
+    try {
+      ReadSavedManifest(out_dir.string());
+      for (const auto& [name, format] : OutputFiles()) earlier.insert(name);
+      return earlier;
+    } catch (const std::exception&) {
+      // Not ours after all: fall back to the report's list.
+    }
+  }
+  const std::filesystem::path report_path = out_dir / "report.json";
+  if (!std::filesystem::is_regular_file(report_path, error)) return earlier;
+  try {
+    const nlohmann::json report =
+        nlohmann::json::parse(ReadWholeFile(report_path.string()));
+    if (!report.is_object() || !report.contains("outputs") ||
+        !report["outputs"].is_array()) {
+      return earlier;
+    }
+    for (const nlohmann::json& name : report["outputs"]) {
+      if (!name.is_string()) continue;
+      for (const auto& [known, format] : OutputFiles()) {
+        if (known == name.get<std::string>()) earlier.insert(known);
+      }
+    }
+  } catch (const std::exception&) {
+    // An unreadable report is not evidence of ours.
+  }
+  return earlier;
+}
+
 }  // namespace
 
 void OutputOptions::Check() const {
@@ -89,7 +144,6 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
   OutputSummary local_summary;
   OutputSummary& done = summary ? *summary : local_summary;
   done = OutputSummary();
-  MakeDirectories(out_dir);
   auto path = [&](const char* name) {
     return (std::filesystem::path(out_dir) / name).string();
   };
@@ -98,25 +152,69 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
     done.files.push_back(path(name));
   };
 
+  // Which files this result gives: "all" skips an empty point cloud (2D
+  // lasers), asking for ply writes it; no calibration, no calibration.yaml.
+  bool any_points = false;
+  for (const MapScan& scan : result.scans) {
+    any_points = any_points || !scan.points_in_base.empty();
+  }
+  const bool write_ply =
+      formats.count("ply") && (any_points || !IsAll(options.formats));
+  const bool write_calibration =
+      formats.count("calibration") && result.calibration_yaml.has_value();
+  auto produced = [&](const std::string& format) {
+    if (!formats.count(format)) return false;
+    if (format == "ply") return write_ply;
+    if (format == "calibration") return write_calibration;
+    return true;
+  };
+
   nlohmann::json report =
       result.report.is_object() ? result.report : nlohmann::json::object();
+  // The grid first: it is the step that can refuse (an absurd map), and
+  // nothing in OUT may change before that.
+  std::optional<OccupancyGrid> grid;
   if (formats.count("pgm") || formats.count("png")) {
     const auto start = std::chrono::steady_clock::now();
-    const OccupancyGrid grid = BuildOccupancyGrid(result, options);
+    grid.emplace(BuildOccupancyGrid(result, options));
     done.map_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
-    const MapCrop crop = CropToKnown(grid, /*border_cells=*/5);
+  }
+  // Outputs of an earlier, different result that this one does not give
+  // (a calibration.yaml of a stripe run, then a CARMEN log into the same
+  // OUT) must not survive looking current. Formats not asked for are kept:
+  // `export --format pgm` re-renders only the map of the same result.
+  MakeDirectories(out_dir);
+  const std::set<std::string> earlier = EarlierOutputs(out_dir);
+  std::vector<std::string> kept;
+  for (const auto& [name, format] : OutputFiles()) {
+    if (!earlier.count(name)) continue;
+    std::error_code error;
+    if (!formats.count(format)) {
+      if (std::filesystem::is_regular_file(path(name.c_str()), error)) {
+        kept.push_back(name);
+      }
+    } else if (!produced(format)) {
+      std::filesystem::remove(path(name.c_str()), error);
+      if (error) {
+        throw std::runtime_error("cannot remove the stale " +
+                                 path(name.c_str()) + ": " + error.message());
+      }
+    }
+  }
+  if (grid) {
+    const MapCrop crop = CropToKnown(*grid, /*border_cells=*/5);
     done.map_width_cells = crop.geometry.width_cells();
     done.map_height_cells = crop.geometry.height_cells();
     const RosMapThresholds thresholds;
     if (formats.count("pgm")) {
-      write("map.pgm", FormatPgm(grid, crop, thresholds));
+      write("map.pgm", FormatPgm(*grid, crop, thresholds));
       write("map.yaml", FormatMapYaml(crop, "map.pgm", thresholds));
     }
     if (formats.count("png")) {
       write("map.png",
-            RenderMapPng(grid,
+            RenderMapPng(*grid,
                          crop,
                          result.trajectory,
                          result.initial_trajectory,
@@ -127,9 +225,9 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
       for (int i = 0; i < crop.geometry.width_cells(); ++i) {
         const Eigen::Vector2i cell =
             crop.first_cell_in_grid + Eigen::Vector2i(i, j);
-        known += grid.IsKnown(cell);
+        known += grid->IsKnown(cell);
         const CellState state =
-            grid.Classify(cell, thresholds.occupied, thresholds.free);
+            grid->Classify(cell, thresholds.occupied, thresholds.free);
         occupied += state == CellState::kOccupied;
         free += state == CellState::kFree;
       }
@@ -145,8 +243,8 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
                      {"occupied_cells", occupied},
                      {"free_cells", free},
                      {"scans", result.scans.size()},
-                     {"cells_visited", grid.cells_visited()},
-                     {"skipped_points", grid.skipped_points()},
+                     {"cells_visited", grid->cells_visited()},
+                     {"skipped_points", grid->skipped_points()},
                      {"seconds", done.map_seconds}};
   }
   if (formats.count("csv")) {
@@ -159,24 +257,16 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
     WriteG2oFile(result.graph, path("graph.g2o"));  // atomic
     done.files.push_back(path("graph.g2o"));
   }
-  if (formats.count("ply")) {
-    bool any_points = false;
-    for (const MapScan& scan : result.scans) {
-      any_points = any_points || !scan.points_in_base.empty();
-    }
-    // "all" skips an empty cloud (2D lasers); asking for ply writes it.
-    if (any_points || !IsAll(options.formats)) {
-      write("points.ply", FormatPointCloudPly(result.scans));
-    }
-  }
-  if (formats.count("calibration") && result.calibration_yaml) {
-    write("calibration.yaml", *result.calibration_yaml);
-  }
+  if (write_ply) write("points.ply", FormatPointCloudPly(result.scans));
+  if (write_calibration) write("calibration.yaml", *result.calibration_yaml);
   if (formats.count("report")) {
+    // Every output of this result now in OUT: written now, or kept from
+    // the run that wrote the formats not asked for this time.
     nlohmann::json files = nlohmann::json::array();
     for (const std::string& file : done.files) {
       files.push_back(std::filesystem::path(file).filename().string());
     }
+    for (const std::string& name : kept) files.push_back(name);
     files.push_back("report.json");
     report["outputs"] = files;
     write("report.json", report.dump(2) + "\n");

@@ -39,9 +39,14 @@ struct OutputSummary {
 
 // Writes every requested file of docs/formats.md into `out_dir` (created if
 // missing), each atomically (temporary name, then rename). The report gets
-// a "map" section (size, origin, cell counts, timing) added. Throws
-// std::invalid_argument for bad options and std::runtime_error when a file
-// cannot be written.
+// a "map" section (size, origin, cell counts, timing) and "outputs" (every
+// output of this result in `out_dir`) added. Outputs of an earlier run in
+// `out_dir` (named by its report.json "outputs", or any output name when
+// it holds result/manifest.json) that this result does not give for a
+// requested format are removed (e.g. calibration.yaml when the result has
+// no camera); other files are never touched. Nothing changes in `out_dir`
+// when the options or the map are refused. Throws std::invalid_argument
+// for bad options and std::runtime_error when a file cannot be written.
 void WriteSmoothingOutputs(const SmoothingResult& result,
                            const std::string& out_dir,
                            const OutputOptions& options,

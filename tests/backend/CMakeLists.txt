@@ -3,8 +3,12 @@ stripeslam_add_test(NAME scan_matching_test
   SRCS scan_matching/scan_matcher_test.cc
   LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME map_test
-  SRCS map/occupancy_grid_test.cc map/room_scans.cc
+  SRCS map/occupancy_grid_test.cc map/map_reader_test.cc
+       map/stripe_map_points_test.cc map/room_scans.cc
   LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME map_simulated_run_test
+  SRCS map/simulated_run_map_test.cc ../support/sample_run.cc
+  LINK_LIBS stripeslam_backend stripeslam_simulation)
 stripeslam_add_test(NAME output_test
   SRCS output/output_writer_test.cc output/export_command_test.cc
        map/room_scans.cc

@@ -16,6 +16,10 @@ add_executable(saved_result_fuzzer saved_result_fuzzer.cc
   ${PROJECT_SOURCE_DIR}/backend/output/text_format.cc)
 target_link_libraries(saved_result_fuzzer PRIVATE stripeslam_frontend)
 list(APPEND STRIPESLAM_FUZZERS saved_result_fuzzer)
+add_executable(map_fuzzer map_fuzzer.cc
+  ${PROJECT_SOURCE_DIR}/backend/map/map_reader.cc)
+target_link_libraries(map_fuzzer PRIVATE stripeslam_frontend)
+list(APPEND STRIPESLAM_FUZZERS map_fuzzer)
 foreach(fuzzer ${STRIPESLAM_FUZZERS})
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${fuzzer} PROPERTIES RUNTIME_OUTPUT_DIRECTORY

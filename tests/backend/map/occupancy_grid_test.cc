@@ -76,7 +76,8 @@ TEST(OccupancyGrid, SingleRayMarksExactlyTheCrossedCells) {
       SCOPED_TRACE(testing::Message() << "cell " << x << "," << y);
       if (cell == hit_cell) {
         EXPECT_NEAR(grid.Probability(cell), occupied, 1e-6);
-        EXPECT_EQ(grid.Classify(cell), CellState::kOccupied);
+        // One hit alone is not an obstacle yet (below map_server's 0.65).
+        EXPECT_EQ(grid.Classify(cell), CellState::kUnknown);
       } else if (crossed.count({x, y})) {
         EXPECT_NEAR(grid.Probability(cell), miss, 1e-6);
       } else {
@@ -87,6 +88,9 @@ TEST(OccupancyGrid, SingleRayMarksExactlyTheCrossedCells) {
   }
   EXPECT_EQ(known, static_cast<int>(crossed.size()));
   EXPECT_EQ(grid.cells_visited(), crossed.size());
+  // A second scan confirms it.
+  grid.InsertScan(OneRayScan(sensor, hit, /*hit=*/true));
+  EXPECT_EQ(grid.Classify(hit_cell), CellState::kOccupied);
 }
 
 TEST(OccupancyGrid, RaysInEveryDirectionMatchTheOracle) {
@@ -225,7 +229,8 @@ TEST(OccupancyGrid, SkipsNonFinitePoints) {
   MapScan scan = OneRayScan({0, 0}, {1, 0}, true);
   scan.hits_in_base.push_back(Eigen::Vector2f(std::nanf(""), 0.0f));
   grid.InsertScan(scan);
-  EXPECT_EQ(grid.skipped_points(), 1);
+  grid.InsertScan(scan);
+  EXPECT_EQ(grid.skipped_points(), 2);
   EXPECT_EQ(grid.Classify(grid.geometry().CellIndexOf({1.0, 0.0})),
             CellState::kOccupied);
 }

@@ -1,5 +1,6 @@
 #include "backend/output/output_writer.h"
 
+#include "backend/map/map_reader.h"
 #include "backend/map/occupancy_grid.h"
 #include "backend/output/map_files.h"
 #include "backend/output/saved_result.h"
@@ -8,7 +9,6 @@
 #include "tests/backend/map/room_scans.h"
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -47,66 +48,6 @@ class TempFolder {
  private:
   fs::path path_;
 };
-
-// What ROS map_server makes of map.yaml + map.pgm (trinary mode): per
-// pixel p = (255 - value) / 255 (value / 255 when negate), occupied if
-// p > occupied_thresh, free if p < free_thresh, unknown otherwise.
-struct RosMap {
-  double resolution = 0;
-  double origin_x = 0, origin_y = 0, origin_yaw = 0;
-  int width = 0, height = 0;
-  std::vector<CellState> cells;  // row 0 = TOP of the image
-  CellState At(int column, int row) const {
-    return cells[row * width + column];
-  }
-};
-
-RosMap ReadRosMap(const fs::path& yaml_path) {
-  const YAML::Node yaml = YAML::LoadFile(yaml_path.string());
-  RosMap map;
-  map.resolution = yaml["resolution"].as<double>();
-  map.origin_x = yaml["origin"][0].as<double>();
-  map.origin_y = yaml["origin"][1].as<double>();
-  map.origin_yaw = yaml["origin"][2].as<double>();
-  const int negate = yaml["negate"].as<int>();
-  const double occupied = yaml["occupied_thresh"].as<double>();
-  const double free = yaml["free_thresh"].as<double>();
-  EXPECT_EQ(yaml["mode"].as<std::string>(), "trinary");
-  const std::string pgm =
-      ReadFile(yaml_path.parent_path() / yaml["image"].as<std::string>());
-  std::istringstream in(pgm);
-  std::string magic;
-  int max_value = 0;
-  in >> magic;
-  EXPECT_EQ(magic, "P5");
-  // Header fields may be separated by comments.
-  auto next_int = [&]() {
-    in >> std::ws;
-    while (in.peek() == '#') {
-      std::string comment;
-      std::getline(in, comment);
-      in >> std::ws;
-    }
-    int value = 0;
-    in >> value;
-    return value;
-  };
-  map.width = next_int();
-  map.height = next_int();
-  max_value = next_int();
-  EXPECT_EQ(max_value, 255);
-  in.get();  // the single whitespace before the raster
-  const size_t start = static_cast<size_t>(in.tellg());
-  EXPECT_EQ(pgm.size() - start, static_cast<size_t>(map.width) * map.height);
-  for (size_t k = 0; k < static_cast<size_t>(map.width) * map.height; ++k) {
-    const double value = static_cast<uint8_t>(pgm[start + k]);
-    const double p = negate ? value / 255.0 : (255.0 - value) / 255.0;
-    map.cells.push_back(p > occupied ? CellState::kOccupied
-                        : p < free   ? CellState::kFree
-                                     : CellState::kUnknown);
-  }
-  return map;
-}
 
 std::vector<StampedPose> LoopTrajectory(int count) {
   std::vector<StampedPose> trajectory;
@@ -181,12 +122,14 @@ TEST(OutputWriter, RosMapRoundTripsThroughMapServerRules) {
                                   Eigen::Vector2f(0.8f, -0.5f),
                                   Eigen::Vector2f(0.5f, 0.3f)};
   for (int k = 0; k < 5; ++k) grid.InsertScan(free_space);
-  MapScan scan;
+  MapScan scan;  // twice: two hits make a cell occupied
   scan.hits_in_base = {Eigen::Vector2f(1.03f, 0.02f),
                        Eigen::Vector2f(0.21f, 0.83f)};
   grid.InsertScan(scan);
-  MapScan through;  // one miss over the first hit: p = 0.61, unknown
+  grid.InsertScan(scan);
+  MapScan through;  // two misses over the first hit: p = 0.58, unknown
   through.hits_in_base = {Eigen::Vector2f(1.55f, 0.02f)};
+  grid.InsertScan(through);
   grid.InsertScan(through);
 
   const MapCrop crop = CropToKnown(grid, 3);
@@ -196,25 +139,27 @@ TEST(OutputWriter, RosMapRoundTripsThroughMapServerRules) {
       << FormatPgm(grid, crop, thresholds);
   std::ofstream(out.path() / "map.yaml")
       << FormatMapYaml(crop, "map.pgm", thresholds);
-  const RosMap map = ReadRosMap(out.path() / "map.yaml");
-  EXPECT_DOUBLE_EQ(map.resolution, 0.1);
-  EXPECT_EQ(map.origin_yaw, 0.0);
+  // Read back by map_server's rules (backend/map/map_reader.h).
+  const RosMap map = ReadRosMap((out.path() / "map.yaml").string());
+  EXPECT_DOUBLE_EQ(map.resolution_meters, 0.1);
+  EXPECT_EQ(map.origin.z(), 0.0);
+  EXPECT_EQ(map.mode, RosMapMode::kTrinary);
+  EXPECT_FALSE(map.negate);
+  EXPECT_EQ(map.occupied_thresh, thresholds.occupied);
+  EXPECT_EQ(map.free_thresh, thresholds.free);
   ASSERT_EQ(map.width, crop.geometry.width_cells());
   ASSERT_EQ(map.height, crop.geometry.height_cells());
   int counts[3] = {0, 0, 0};
   for (int row = 0; row < map.height; ++row) {
     for (int column = 0; column < map.width; ++column) {
-      // map_server: pixel (column, row) covers world
-      // origin + res * (column, height - 1 - row) to one cell further.
-      const Eigen::Vector2d center(
-          map.origin_x + (column + 0.5) * map.resolution,
-          map.origin_y + (map.height - 1 - row + 0.5) * map.resolution);
-      const CellState expected =
-          grid.Classify(grid.geometry().CellIndexOf(center),
-                        thresholds.occupied,
-                        thresholds.free);
-      EXPECT_EQ(map.At(column, row), expected)
-          << "pixel " << column << "," << row;
+      // Cell (column, row from the bottom) covers world origin + res *
+      // (column, row) to one cell further.
+      const CellState expected = grid.Classify(
+          grid.geometry().CellIndexOf(map.CellCenterInWorld(column, row)),
+          thresholds.occupied,
+          thresholds.free);
+      EXPECT_EQ(map.StateAt(column, row), expected)
+          << "cell " << column << "," << row;
       ++counts[static_cast<int>(expected)];
     }
   }
@@ -224,10 +169,11 @@ TEST(OutputWriter, RosMapRoundTripsThroughMapServerRules) {
   const Eigen::Vector2i between = grid.geometry().CellIndexOf({1.03, 0.02});
   EXPECT_TRUE(grid.IsKnown(between));
   EXPECT_EQ(grid.Classify(between), CellState::kUnknown);
-  // The top-left pixel is the highest-y, lowest-x corner of the map.
-  EXPECT_NEAR(map.origin_y + map.height * map.resolution,
+  // The image's top row is the map's highest-y row.
+  EXPECT_NEAR(map.origin.y() + map.height * map.resolution_meters,
               crop.geometry.max_corner_in_world().y(),
               1e-9);
+  EXPECT_EQ(map.image_path, (out.path() / "map.pgm").string());
 }
 
 TEST(OutputWriter, WritesEveryFileAtomically) {
@@ -304,6 +250,117 @@ TEST(OutputWriter, CalibrationOnlyWhenPresentAndFormatsSelectFiles) {
   options.resolution_meters = 0.001;
   EXPECT_THROW(WriteSmoothingOutputs(result, out.path().string(), options),
                std::invalid_argument);
+}
+
+// The names report.json lists under "outputs".
+std::set<std::string> ListedOutputs(const fs::path& out) {
+  const nlohmann::json report =
+      nlohmann::json::parse(ReadFile(out / "report.json"));
+  std::set<std::string> names;
+  for (const auto& name : report["outputs"]) names.insert(name);
+  return names;
+}
+
+// Known output names present in `out` (not result/).
+std::set<std::string> PresentOutputs(const fs::path& out) {
+  std::set<std::string> names;
+  for (const char* name : {"map.pgm",
+                           "map.yaml",
+                           "map.png",
+                           "trajectory.csv",
+                           "trajectory.tum",
+                           "graph.g2o",
+                           "points.ply",
+                           "calibration.yaml",
+                           "report.json"}) {
+    if (fs::exists(out / name)) names.insert(name);
+  }
+  return names;
+}
+
+TEST(OutputWriter, OutputsOfAnEarlierDifferentRunDoNotSurvive) {
+  TempFolder out;
+  // A stripe-like result first: calibration and 3D points.
+  WriteSmoothingOutputs(
+      RoomResult(/*with_points=*/true), out.path().string(), OutputOptions());
+  ASSERT_TRUE(fs::exists(out.path() / "calibration.yaml"));
+  ASSERT_TRUE(fs::exists(out.path() / "points.ply"));
+  ASSERT_TRUE(fs::exists(out.path() / "result" / "calibration.yaml"));
+  std::ofstream(out.path() / "notes.txt") << "mine";
+  std::ofstream(out.path() / "calibration.yaml.orig") << "mine too";
+
+  // Then a laser-like result into the same folder: no camera, no points.
+  SmoothingResult laser = RoomResult(/*with_points=*/false);
+  laser.calibration_yaml.reset();
+  laser.input = "laser-log";
+  WriteSmoothingOutputs(laser, out.path().string(), OutputOptions());
+  EXPECT_FALSE(fs::exists(out.path() / "calibration.yaml"));
+  EXPECT_FALSE(fs::exists(out.path() / "points.ply"));
+  EXPECT_FALSE(fs::exists(out.path() / "result" / "calibration.yaml"));
+  EXPECT_EQ(ReadSavedResult(out.path().string()).input, "laser-log");
+  EXPECT_FALSE(ReadSavedResult(out.path().string()).calibration_yaml);
+  // Not ours: untouched.
+  EXPECT_EQ(ReadFile(out.path() / "notes.txt"), "mine");
+  EXPECT_EQ(ReadFile(out.path() / "calibration.yaml.orig"), "mine too");
+  // report.json lists exactly the outputs now in the folder.
+  EXPECT_EQ(ListedOutputs(out.path()), PresentOutputs(out.path()));
+
+  // Re-rendering some formats (as `export --format pgm,report` does) keeps
+  // the others of the same result, and the report still lists them all.
+  OutputOptions some;
+  some.formats = "pgm,report";
+  some.write_saved_state = false;
+  WriteSmoothingOutputs(laser, out.path().string(), some);
+  EXPECT_TRUE(fs::exists(out.path() / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(out.path() / "map.png"));
+  EXPECT_EQ(ListedOutputs(out.path()), PresentOutputs(out.path()));
+  // Asking for the calibration of a result that has none removes the
+  // earlier file rather than leaving another run's calibration.
+  WriteSmoothingOutputs(
+      RoomResult(/*with_points=*/true), out.path().string(), OutputOptions());
+  ASSERT_TRUE(fs::exists(out.path() / "calibration.yaml"));
+  some.formats = "calibration";
+  WriteSmoothingOutputs(laser, out.path().string(), some);
+  EXPECT_FALSE(fs::exists(out.path() / "calibration.yaml"));
+  EXPECT_TRUE(fs::exists(out.path() / "points.ply"));  // format not asked
+}
+
+TEST(OutputWriter, FilesOfAnotherProgramAreNeverRemoved) {
+  TempFolder out;
+  fs::create_directories(out.path());
+  // Output names, but no stripeslam result here (no result/manifest.json,
+  // and a report.json without our "outputs" list).
+  std::ofstream(out.path() / "calibration.yaml") << "theirs";
+  std::ofstream(out.path() / "points.ply") << "theirs";
+  std::ofstream(out.path() / "report.json") << "{\"tool\": \"other\"}";
+  SmoothingResult laser = RoomResult(/*with_points=*/false);
+  laser.calibration_yaml.reset();
+  OutputOptions options;
+  options.write_saved_state = false;
+  WriteSmoothingOutputs(laser, out.path().string(), options);
+  EXPECT_EQ(ReadFile(out.path() / "calibration.yaml"), "theirs");
+  EXPECT_EQ(ReadFile(out.path() / "points.ply"), "theirs");
+  EXPECT_TRUE(fs::exists(out.path() / "trajectory.csv"));
+}
+
+TEST(OutputWriter, ARefusedMapChangesNothing) {
+  TempFolder out;
+  WriteSmoothingOutputs(
+      RoomResult(/*with_points=*/true), out.path().string(), OutputOptions());
+  const std::string calibration = ReadFile(out.path() / "calibration.yaml");
+  SmoothingResult wild = RoomResult(/*with_points=*/false);
+  wild.calibration_yaml.reset();
+  wild.scans[3].world_from_base = SE2d(1e7, -1e7, 0.0);  // a continent
+  OutputOptions options;
+  options.resolution_meters = 0.01;
+  EXPECT_THROW(WriteSmoothingOutputs(wild, out.path().string(), options),
+               std::invalid_argument);
+  EXPECT_EQ(ReadFile(out.path() / "calibration.yaml"), calibration);
+  EXPECT_TRUE(fs::exists(out.path() / "points.ply"));
+  const fs::path fresh = out.path() / "fresh";
+  EXPECT_THROW(WriteSmoothingOutputs(wild, fresh.string(), options),
+               std::invalid_argument);
+  EXPECT_FALSE(fs::exists(fresh));
 }
 
 TEST(TrajectoryFiles, TumHasExactTimesAndTheYawQuaternion) {
