@@ -3,10 +3,98 @@
 #include "frontend/io/csv_reader.h"
 #include "frontend/io/input_error.h"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace stripeslam {
+
+namespace {
+
+struct ProfileFit {
+  double centre = 0, sigma = 1, amplitude = 0, rms = 0;
+};
+
+// Least squares (Levenberg-Marquardt) of
+//   y(x) = b0 + b1 x + A exp(-(x - mu)^2 / (2 s^2))
+// to (x, y) samples; empty when there are too few or it diverges. With a
+// clipped core the amplitude is only bounded below by the samples.
+std::optional<ProfileFit> FitGaussianProfile(
+    const std::vector<Eigen::Vector2d>& samples, bool clipped_core) {
+  if (samples.size() < 6) return std::nullopt;
+  double lo_x = samples.front().x(), hi_x = samples.back().x();
+  double lo_y = samples.front().y(), hi_y = samples.back().y();
+  double top = -1, top_x = 0;
+  for (const Eigen::Vector2d& s : samples) {
+    if (s.y() > top) {
+      top = s.y();
+      top_x = s.x();
+    }
+  }
+  Eigen::Matrix<double, 5, 1> p;  // b0, b1, A, mu, s
+  const double b1 = (hi_y - lo_y) / std::max(1e-9, hi_x - lo_x);
+  const double b0 = lo_y - b1 * lo_x;
+  p << b0, b1,
+      std::max(1.0, top - (b0 + b1 * top_x)) * (clipped_core ? 1.3 : 1),
+      clipped_core ? 0.0 : top_x, 1.0;
+  auto cost = [&](const Eigen::Matrix<double, 5, 1>& q) {
+    double sum = 0;
+    for (const Eigen::Vector2d& s : samples) {
+      const double z = (s.x() - q(3)) / q(4);
+      const double r =
+          q(0) + q(1) * s.x() + q(2) * std::exp(-0.5 * z * z) - s.y();
+      sum += r * r;
+    }
+    return sum;
+  };
+  double current = cost(p);
+  double lambda = 1e-3;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    Eigen::Matrix<double, 5, 5> jtj = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> jtr = Eigen::Matrix<double, 5, 1>::Zero();
+    for (const Eigen::Vector2d& s : samples) {
+      const double z = (s.x() - p(3)) / p(4);
+      const double g = std::exp(-0.5 * z * z);
+      const double r = p(0) + p(1) * s.x() + p(2) * g - s.y();
+      Eigen::Matrix<double, 5, 1> j;
+      j << 1, s.x(), g, p(2) * g * z / p(4), p(2) * g * z * z / p(4);
+      jtj += j * j.transpose();
+      jtr += j * r;
+    }
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Eigen::Matrix<double, 5, 5> a = jtj;
+      a.diagonal() *= 1 + lambda;
+      const Eigen::Matrix<double, 5, 1> step = a.ldlt().solve(-jtr);
+      const Eigen::Matrix<double, 5, 1> next = p + step;
+      if (next.allFinite() && next(4) > 0.05) {
+        const double c = cost(next);
+        if (c < current) {
+          improved = true;
+          const bool small = current - c < 1e-10 * (1 + current);
+          p = next;
+          current = c;
+          lambda = std::max(1e-7, lambda / 10);
+          if (small) iteration = 30;
+          continue;
+        }
+      }
+      lambda *= 10;
+    }
+    if (!improved) break;
+  }
+  if (!p.allFinite() || p(2) <= 0) return std::nullopt;
+  ProfileFit fit;
+  fit.centre = p(3);
+  fit.sigma = p(4);
+  fit.amplitude = p(2);
+  fit.rms = std::sqrt(current / samples.size());
+  return fit;
+}
+
+}  // namespace
 
 LaserColor ParseLaserColor(const std::string& text) {
   LaserColor color;
@@ -65,7 +153,7 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
       if (m[u]) strongest = std::max(strongest, static_cast<double>(r[u]));
     }
   }
-  const double threshold = std::max(min_response, 0.25 * strongest);
+  const double threshold = std::max(min_response, 0.1 * strongest);
   if (strongest < threshold) return {};
 
   // The stripe's direction from the second moments of the bright pixels.
@@ -103,7 +191,19 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
     return per_column ? mask.at<uint8_t>(i, line) != 0
                       : mask.at<uint8_t>(line, i) != 0;
   };
+  // The centre comes from the brightness (sum of the channels), not from
+  // the colour response: where the laser saturates its own channel and
+  // blooms into the others the core turns white and the colour response
+  // dips, while the brightness still peaks at the centre.
+  auto brightness = [&](int line, int i) -> double {
+    const cv::Vec3b& c =
+        per_column ? bgr.at<cv::Vec3b>(i, line) : bgr.at<cv::Vec3b>(line, i);
+    return static_cast<double>(c[0]) + c[1] + c[2];
+  };
+  // Wide enough for the stripe and its background at the resolution.
+  const int half_window = std::max(4, length / 40);
   std::vector<StripePixel> pixels;
+  std::vector<double> widths;  // fitted sigma per pixel
   for (int line = 0; line < lines; ++line) {
     int best = -1;
     float best_value = 0;
@@ -113,21 +213,89 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
         best = i;
       }
     }
-    if (best < 1 || best >= length - 1 || best_value < threshold) continue;
-    if (!inside(line, best - 1) || !inside(line, best + 1)) continue;
-    // Gaussian through three samples: parabola on the log response.
-    const double a = std::log(std::max(1e-3f, at(line, best - 1)));
-    const double b = std::log(std::max(1e-3f, at(line, best)));
-    const double c = std::log(std::max(1e-3f, at(line, best + 1)));
-    const double denominator = a - 2 * b + c;
-    double offset = denominator < 0 ? 0.5 * (a - c) / denominator : 0.0;
-    if (std::abs(offset) > 1) continue;
-    const double centre = best + offset;
+    if (best < 0 || best_value < threshold) continue;
+    // The brightness peak near the colour peak (a saturated core is up to
+    // a stripe's half width from the strongest colour).
+    int peak = -1;
+    double peak_value = -1;
+    for (int i = best - 2; i <= best + 2; ++i) {
+      if (i < 1 || i >= length - 1 || !inside(line, i)) continue;
+      if (brightness(line, i) > peak_value) {
+        peak_value = brightness(line, i);
+        peak = i;
+      }
+    }
+    if (peak < 0) continue;
+    // A Gaussian on a linear background, fitted to the brightness across
+    // the stripe; samples with a clipped channel are left out (the
+    // saturated core), and a poor fit (a square's edge or a shadow under
+    // the stripe) gives nothing.
+    std::vector<Eigen::Vector2d> samples;  // (offset from peak, brightness)
+    bool clipped_core = false;
+    for (int i = peak - half_window; i <= peak + half_window; ++i) {
+      if (i < 0 || i >= length || !inside(line, i)) continue;
+      const cv::Vec3b& c =
+          per_column ? bgr.at<cv::Vec3b>(i, line) : bgr.at<cv::Vec3b>(line, i);
+      if (std::max({c[0], c[1], c[2]}) >= 254) {
+        clipped_core = clipped_core || std::abs(i - peak) <= 1;
+        continue;
+      }
+      samples.emplace_back(i - peak, brightness(line, i));
+    }
+    // The background must be level across the stripe: a square's edge
+    // under it (black on one side, white on the other) shifts the centre
+    // towards the brighter side.
+    if (peak - half_window < 0 || peak + half_window >= length) continue;
+    const double level_left = 0.5 * (brightness(line, peak - half_window) +
+                                     brightness(line, peak - half_window + 1));
+    const double level_right = 0.5 * (brightness(line, peak + half_window) +
+                                      brightness(line, peak + half_window - 1));
+    if (std::abs(level_left - level_right) >
+        0.15 * std::max(level_left, level_right) + 12.0) {
+      continue;
+    }
+    // ... and fall away from the peak on both sides (a dark gap next to
+    // the stripe is an edge too).
+    bool monotone = true;
+    const double slack = 8.0 + 0.03 * (peak_value - level_left);
+    for (int step : {-1, 1}) {
+      for (int k = 1; k < half_window; ++k) {
+        if (brightness(line, peak + step * (k + 1)) >
+            brightness(line, peak + step * k) + slack) {
+          monotone = false;
+        }
+      }
+    }
+    if (!monotone) continue;
+    const auto fit = FitGaussianProfile(samples, clipped_core);
+    if (!fit || std::abs(fit->centre) > 2 || fit->sigma < 0.3 ||
+        fit->sigma > 0.5 * half_window ||
+        fit->rms > 0.08 * fit->amplitude + 4.0) {
+      continue;
+    }
+    const double centre = peak + fit->centre;
     StripePixel p;
     p.pixel = per_column ? Eigen::Vector2d(line, centre)
                          : Eigen::Vector2d(centre, line);
     p.strength = best_value;
     pixels.push_back(p);
+    widths.push_back(fit->sigma);
+  }
+  // The stripe's width hardly changes along it; much narrower or wider
+  // profiles are cut by the board's pattern (a white corner between black
+  // squares) or smeared.
+  if (!widths.empty()) {
+    std::vector<double> sorted = widths;
+    std::nth_element(
+        sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    std::vector<StripePixel> kept;
+    for (size_t k = 0; k < pixels.size(); ++k) {
+      if (std::abs(widths[k] - median) <= 0.2 * median) {
+        kept.push_back(pixels[k]);
+      }
+    }
+    pixels = std::move(kept);
   }
   return pixels;
 }

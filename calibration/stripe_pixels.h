@@ -30,11 +30,18 @@ struct StripePixel {
 };
 
 // The stripe's centre line inside `mask` (CV_8U, non-zero = search): the
-// stripe's direction is taken from the bright pixels (any orientation),
-// then each image column (mostly horizontal stripe) or row (mostly
-// vertical) gives at most one subpixel peak, from a Gaussian fit to the
-// three samples around the maximum. Lines whose peak is below
-// max(min_response, 0.25 x the image's strongest) give nothing.
+// stripe's direction is taken from the bright pixels of the colour
+// response (any orientation), then each image column (mostly horizontal
+// stripe) or row (mostly vertical: the cross-section is never more than 45
+// degrees off the stripe's normal, and stays symmetric about its centre)
+// gives at most one subpixel centre: a Gaussian on a linear background
+// fitted to the brightness across the stripe, leaving out clipped samples
+// (a saturated core turns white and has no colour, but is still the
+// brightest). Cross-sections over a step of the background (a square's
+// edge under the stripe), not falling away on both sides, or much
+// narrower or wider than the image's median stripe width give nothing, as
+// do lines whose colour peak is below max(min_response, 0.1 x the
+// strongest).
 std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
                                           const LaserColor& color,
                                           const cv::Mat& mask,

@@ -7,4 +7,4 @@ stripeslam_add_test(NAME camera_calibration_test
   LINK_LIBS stripeslam_calibration)
 stripeslam_add_test(NAME laser_calibration_test
   SRCS laser_calibration_test.cc synthetic_board.cc
-  LINK_LIBS stripeslam_calibration)
+  LINK_LIBS stripeslam_calibration stripeslam_simulation)

@@ -30,7 +30,7 @@ cv::Mat SyntheticBoardRenderer::Render(
   const Eigen::Vector3d origin = cam_from_board.translation;
   const Rigid3d board_from_cam = cam_from_board.inverse();
   const double s = board_.square_m;
-  const double laser_sigma_m = 0.0006;
+  const double laser_sigma_m = 0.0012;  // a line laser about 3 mm wide
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_dn);
   cv::Mat image(camera_.height, camera_.width, CV_8UC3);
@@ -58,9 +58,9 @@ cv::Mat SyntheticBoardRenderer::Render(
                   p.x() > -2 * s && p.x() < (board_.cols + 1) * s &&
                   p.y() > -2 * s && p.y() < (board_.rows + 1) * s;
               if (on_squares) {
-                gray = (i + j) % 2 == 0 ? 25 : 225;
+                gray = (i + j) % 2 == 0 ? 25 : 170;
               } else if (on_margin) {
-                gray = 225;
+                gray = 170;
               }
               if (plane_in_cam && on_margin) {
                 const double e = plane_in_cam->Distance(point_in_cam);
@@ -70,7 +70,8 @@ cv::Mat SyntheticBoardRenderer::Render(
             }
           }
           for (int c = 0; c < 3; ++c) {
-            sum[c] += gray * (1 - 0.6 * stripe) + stripe * laser_bgr[c];
+            // The laser adds light, in proportion to the albedo.
+            sum[c] += gray + stripe * laser_bgr[c] * gray / 170.0;
           }
         }
       }
