@@ -14,5 +14,6 @@ add_library(stripeslam_calibration STATIC
   plane_fit.cc
   sensor_yaml.cc
   stripe_pixels.cc
+  table_capture.cc
 )
 target_link_libraries(stripeslam_calibration PUBLIC stripeslam_backend)

@@ -74,7 +74,7 @@ std::vector<Eigen::Vector2d> StripePixelsOnBoard(
     const PinholeCamera& camera,
     const BoardTarget& board,
     const std::vector<cv::Point2f>& corners,
-    const LaserColor& color) {
+    const LaserHue& color) {
   const auto pose = BoardPose(camera, board, corners);
   if (!pose) return {};
   // Search the printed board only: the corner grid grown by less than the

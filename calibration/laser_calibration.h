@@ -17,7 +17,7 @@ namespace stripeslam {
 
 struct LaserCalibrationOptions {
   BoardTarget board;
-  LaserColor color;
+  LaserHue color;
   int min_views = 3;
   int min_stripe_pixels = 10;  // per view, else "no stripe"
   double ransac_threshold_m = 0.002;
@@ -68,7 +68,7 @@ std::vector<Eigen::Vector2d> StripePixelsOnBoard(
     const PinholeCamera& camera,
     const BoardTarget& board,
     const std::vector<cv::Point2f>& corners,
-    const LaserColor& color);
+    const LaserHue& color);
 
 std::string FormatLaserReport(const LaserCalibration& calibration);
 

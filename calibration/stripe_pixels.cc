@@ -96,8 +96,8 @@ std::optional<ProfileFit> FitGaussianProfile(
 
 }  // namespace
 
-LaserColor ParseLaserColor(const std::string& text) {
-  LaserColor color;
+LaserHue ParseLaserColor(const std::string& text) {
+  LaserHue color;
   color.name = text;
   if (text == "red") {
     color.hue_deg = 0;
@@ -118,7 +118,7 @@ LaserColor ParseLaserColor(const std::string& text) {
   return color;
 }
 
-cv::Mat LaserColorResponse(const cv::Mat& bgr, const LaserColor& color) {
+cv::Mat LaserHueResponse(const cv::Mat& bgr, const LaserHue& color) {
   CV_Assert(bgr.type() == CV_8UC3);
   const double h = color.hue_deg * M_PI / 180.0;
   const float ux = static_cast<float>(std::cos(h));
@@ -141,10 +141,10 @@ cv::Mat LaserColorResponse(const cv::Mat& bgr, const LaserColor& color) {
 }
 
 std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
-                                          const LaserColor& color,
+                                          const LaserHue& color,
                                           const cv::Mat& mask,
                                           double min_response) {
-  const cv::Mat response = LaserColorResponse(bgr, color);
+  const cv::Mat response = LaserHueResponse(bgr, color);
   double strongest = 0;
   for (int v = 0; v < response.rows; ++v) {
     const float* r = response.ptr<float>(v);

@@ -10,19 +10,21 @@ namespace stripeslam {
 
 // The laser's colour as a hue on the RGB colour hexagon (red 0, green
 // 120, blue 240 degrees); `name` is what laser0/sensor.yaml records.
-struct LaserColor {
+// (Not frontend/stripe's LaserColor: one name, two layouts, would break
+// the one-definition rule in the binary that links both.)
+struct LaserHue {
   double hue_deg = 0;
   std::string name = "red";
 };
 
 // Parses red, green, blue or a hue in degrees; throws InputError("--color").
-LaserColor ParseLaserColor(const std::string& text);
+LaserHue ParseLaserColor(const std::string& text);
 
 // Per pixel, how strongly its colour leans to the laser's hue: the chroma
 // along the hue minus the chroma across it, clamped at 0 (CV_32F). White,
 // grey and black give 0, so the stripe stands out on both the black and
 // the white squares; a saturated (pinkish) stripe still scores.
-cv::Mat LaserColorResponse(const cv::Mat& bgr, const LaserColor& color);
+cv::Mat LaserHueResponse(const cv::Mat& bgr, const LaserHue& color);
 
 struct StripePixel {
   Eigen::Vector2d pixel;  // subpixel centre of the stripe's cross-section
@@ -43,7 +45,7 @@ struct StripePixel {
 // do lines whose colour peak is below max(min_response, 0.1 x the
 // strongest).
 std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
-                                          const LaserColor& color,
+                                          const LaserHue& color,
                                           const cv::Mat& mask,
                                           double min_response = 12);
 

@@ -9,6 +9,7 @@
 #include "calibration/laser_calibration.h"
 #include "calibration/motion_calibration.h"
 #include "calibration/sensor_yaml.h"
+#include "calibration/table_capture.h"
 #include "frontend/io/atomic_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
@@ -33,6 +34,34 @@ void Say(const std::string& text) {
   if (!Globals().quiet) std::printf("%s", text.c_str());
 }
 
+// Writes a calibration file, then prints the report and where it went.
+int Finish(const std::string& out,
+           const std::string& text,
+           const std::string& report) {
+  WriteOutput(out, text);
+  Say(report);
+  Say("wrote " + out + "\n");
+  return kExitOk;
+}
+
+// An option that shows its default in --help.
+template <typename T>
+CLI::Option* Option(CLI::App* cmd,
+                    const std::string& name,
+                    T* value,
+                    const std::string& help) {
+  return cmd->add_option(name, *value, help)->capture_default_str();
+}
+
+// A required option (no default to show).
+template <typename T>
+CLI::Option* Required(CLI::App* cmd,
+                      const std::string& name,
+                      T* value,
+                      const std::string& help) {
+  return cmd->add_option(name, *value, help)->required();
+}
+
 struct BoardArgs {
   std::string images;
   std::string board = "9x6";
@@ -41,16 +70,17 @@ struct BoardArgs {
 };
 
 void AddBoardOptions(CLI::App* cmd, BoardArgs* args) {
-  cmd->add_option("--images", args->images, "Folder of board images")
-      ->required();
-  cmd->add_option("--board", args->board, "Inner corners, COLSxROWS")
-      ->capture_default_str();
-  cmd->add_option("--square", args->square, "Square size [m]")
-      ->capture_default_str();
-  cmd->add_option("--pattern",
-                  args->pattern,
-                  "chessboard, circles or acircles (asymmetric circles)")
-      ->capture_default_str();
+  Required(cmd, "--images", &args->images, "Folder of board images");
+  Option(cmd, "--board", &args->board, "Inner corners, COLSxROWS");
+  Option(cmd, "--square", &args->square, "Square size [m]");
+  Option(cmd,
+         "--pattern",
+         &args->pattern,
+         "chessboard, circles or acircles (asymmetric circles)");
+}
+
+BoardTarget Board(const BoardArgs& args) {
+  return ParseBoardTarget(args.board, args.square, args.pattern);
 }
 
 struct CameraArgs {
@@ -77,13 +107,13 @@ struct MotionArgs {
 
 struct TableArgs {
   std::string csv;
+  std::string run;
   std::string out = "table.yaml";
 };
 
 int RunCamera(const CameraArgs& args) {
   CameraCalibrationOptions options;
-  options.board =
-      ParseBoardTarget(args.board.board, args.board.square, args.board.pattern);
+  options.board = Board(args.board);
   options.fit_k3 = args.fit_k3;
   const CameraCalibration calibration = CalibrateCameraFromImages(
       ListImages(args.board.images), options, args.board.images);
@@ -96,18 +126,15 @@ int RunCamera(const CameraArgs& args) {
       args.board.images.c_str(),
       calibration.rms_px,
       static_cast<int>(calibration.views.size()) - calibration.rejected_views);
-  WriteOutput(
+  return Finish(
       args.out,
-      FormatCameraSensorYaml(calibration.camera, args.rate_hz, comment));
-  Say(FormatCameraReport(calibration));
-  Say("wrote " + args.out + "\n");
-  return kExitOk;
+      FormatCameraSensorYaml(calibration.camera, args.rate_hz, comment),
+      FormatCameraReport(calibration));
 }
 
 int RunLaser(const LaserArgs& args) {
   LaserCalibrationOptions options;
-  options.board =
-      ParseBoardTarget(args.board.board, args.board.square, args.board.pattern);
+  options.board = Board(args.board);
   options.color = ParseLaserColor(args.color);
   const CameraSensor camera = ReadCameraSensor(args.camera);
   const LaserCalibration calibration = CalibrateLaserFromImages(
@@ -121,16 +148,14 @@ int RunLaser(const LaserArgs& args) {
                 args.camera.c_str(),
                 calibration.stripe_rms_px,
                 calibration.plane_rms_mm);
-  WriteOutput(args.out,
-              FormatLaserSensorYaml(calibration.plane,
-                                    "cam0",
-                                    options.color.name,
-                                    calibration.std,
-                                    calibration.plane_rms_mm,
-                                    comment));
-  Say(FormatLaserReport(calibration));
-  Say("wrote " + args.out + "\n");
-  return kExitOk;
+  return Finish(args.out,
+                FormatLaserSensorYaml(calibration.plane,
+                                      "cam0",
+                                      options.color.name,
+                                      calibration.std,
+                                      calibration.plane_rms_mm,
+                                      comment),
+                FormatLaserReport(calibration));
 }
 
 int RunMotion(const MotionArgs& args) {
@@ -140,19 +165,30 @@ int RunMotion(const MotionArgs& args) {
   options.seconds_per_metre = args.seconds_per_metre;
   options.straight_sets = args.straight_sets;
   const MotionFit fit = FitMotionModel(trials, options, args.csv);
-  WriteOutput(args.out, FormatMotionYaml(fit, args.csv));
-  Say(FormatMotionReport(fit));
-  Say("wrote " + args.out + "\n");
-  return kExitOk;
+  return Finish(
+      args.out, FormatMotionYaml(fit, args.csv), FormatMotionReport(fit));
 }
 
 int RunTable(const TableArgs& args) {
-  const auto data = ReadDisparityCsv(args.csv);
-  const DisparityFit fit = FitDisparityCurve(data, args.csv);
-  WriteOutput(args.out, FormatDisparityTable(fit.curve, args.csv));
-  Say(FormatDisparityReport(fit));
-  Say("wrote " + args.out + "\n");
-  return kExitOk;
+  if (args.csv.empty() == args.run.empty()) {
+    std::fprintf(stderr,
+                 "stripeslam: error: calibrate table needs exactly one of "
+                 "--csv FILE or --run DIR\n");
+    return kExitUsage;
+  }
+  if (!args.csv.empty()) {
+    const auto data = ReadDisparityCsv(args.csv);
+    const DisparityFit fit = FitDisparityCurve(data, args.csv);
+    return Finish(args.out,
+                  FormatDisparityTable(fit.curve, args.csv),
+                  FormatDisparityReport(fit));
+  }
+  const TableCapture capture = ReadTableCapture(args.run);
+  const DisparityFit fit =
+      FitDisparityCurve(capture.observations, capture.distances_path);
+  return Finish(args.out,
+                FormatDisparityTable(fit.curve, args.run),
+                FormatTableCaptureReport(capture) + FormatDisparityReport(fit));
 }
 
 CommandRunner AddCalibrate(CLI::App* parent) {
@@ -169,12 +205,9 @@ CommandRunner AddCalibrate(CLI::App* parent) {
       "Example: stripeslam calibrate camera --images captures/cam --board 9x6 "
       "--square 0.025 --out cam0.yaml");
   AddBoardOptions(camera_cmd, &camera->board);
-  camera_cmd->add_option("--out", camera->out, "Output cam0/sensor.yaml")
-      ->capture_default_str();
+  Option(camera_cmd, "--out", &camera->out, "Output cam0/sensor.yaml");
   camera_cmd->add_flag("--k3", camera->fit_k3, "Also fit the k3 radial term");
-  camera_cmd
-      ->add_option("--rate-hz", camera->rate_hz, "Frame rate to write [Hz]")
-      ->capture_default_str();
+  Option(camera_cmd, "--rate-hz", &camera->rate_hz, "Frame rate to write [Hz]");
 
   auto laser = std::make_shared<LaserArgs>();
   auto* laser_cmd = sub->add_subcommand(
@@ -183,16 +216,13 @@ CommandRunner AddCalibrate(CLI::App* parent) {
       "Example: stripeslam calibrate laser --images captures/laser --board "
       "9x6 --square 0.025 --camera cam0.yaml --color green --out laser0.yaml");
   AddBoardOptions(laser_cmd, &laser->board);
-  laser_cmd
-      ->add_option("--camera", laser->camera, "cam0/sensor.yaml of the camera")
-      ->required();
-  laser_cmd
-      ->add_option("--color",
-                   laser->color,
-                   "Laser colour: red, green, blue or a hue in degrees")
-      ->capture_default_str();
-  laser_cmd->add_option("--out", laser->out, "Output laser0/sensor.yaml")
-      ->capture_default_str();
+  Required(
+      laser_cmd, "--camera", &laser->camera, "cam0/sensor.yaml of the camera");
+  Option(laser_cmd,
+         "--color",
+         &laser->color,
+         "Laser colour: red, green, blue or a hue in degrees");
+  Option(laser_cmd, "--out", &laser->out, "Output laser0/sensor.yaml");
 
   auto motion = std::make_shared<MotionArgs>();
   auto* motion_cmd = sub->add_subcommand(
@@ -200,19 +230,16 @@ CommandRunner AddCalibrate(CLI::App* parent) {
       "Fit the walk motion model to trial end points.\n"
       "Example: stripeslam calibrate motion --csv "
       "../shared/data/thesis/motion_trials_summary.csv --out motion.yaml");
-  motion_cmd->add_option("--csv", motion->csv, "Trials CSV")->required();
-  motion_cmd->add_option("--out", motion->out, "Output motion.yaml")
-      ->capture_default_str();
-  motion_cmd
-      ->add_option("--commanded-speed",
-                   motion->commanded_speed,
-                   "Commanded walk speed of the trials [m/s]")
-      ->capture_default_str();
-  motion_cmd
-      ->add_option("--seconds-per-metre",
-                   motion->seconds_per_metre,
-                   "Measured walk time per metre at that command [s]")
-      ->capture_default_str();
+  Required(motion_cmd, "--csv", &motion->csv, "Trials CSV");
+  Option(motion_cmd, "--out", &motion->out, "Output motion.yaml");
+  Option(motion_cmd,
+         "--commanded-speed",
+         &motion->commanded_speed,
+         "Commanded walk speed of the trials [m/s]");
+  Option(motion_cmd,
+         "--seconds-per-metre",
+         &motion->seconds_per_metre,
+         "Measured walk time per metre at that command [s]");
   motion_cmd->add_option("--straight-sets",
                          motion->straight_sets,
                          "Trial sets walked straight (default: the first set "
@@ -221,13 +248,21 @@ CommandRunner AddCalibrate(CLI::App* parent) {
   auto table = std::make_shared<TableArgs>();
   auto* table_cmd = sub->add_subcommand(
       "table",
-      "Fit the stripe disparity curve to distance/pixel trials.\n"
+      "Fit the stripe disparity curve to distance/pixel trials, or to a "
+      "capture of the robot at known distances from a wall.\n"
       "Example: stripeslam calibrate table --csv "
-      "../shared/data/thesis/stripe_disparity_table.csv --out table.yaml");
-  table_cmd->add_option("--csv", table->csv, "Disparity trials CSV")
-      ->required();
-  table_cmd->add_option("--out", table->out, "Output table.yaml")
-      ->capture_default_str();
+      "../shared/data/thesis/stripe_disparity_table.csv --out table.yaml\n"
+      "         stripeslam calibrate table --run captures/table --out "
+      "table.yaml");
+  auto* csv_option =
+      table_cmd->add_option("--csv", table->csv, "Disparity trials CSV");
+  table_cmd
+      ->add_option("--run",
+                   table->run,
+                   "Recorded-run folder with distances.csv "
+                   "(docs/calibration.md)")
+      ->excludes(csv_option);
+  Option(table_cmd, "--out", &table->out, "Output table.yaml");
 
   return [=]() {
     if (camera_cmd->parsed()) return RunCamera(*camera);

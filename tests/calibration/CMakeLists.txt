@@ -8,3 +8,6 @@ stripeslam_add_test(NAME camera_calibration_test
 stripeslam_add_test(NAME laser_calibration_test
   SRCS laser_calibration_test.cc synthetic_board.cc
   LINK_LIBS stripeslam_calibration stripeslam_simulation)
+stripeslam_add_test(NAME table_capture_test
+  SRCS table_capture_test.cc ../support/sample_run.cc
+  LINK_LIBS stripeslam_calibration)

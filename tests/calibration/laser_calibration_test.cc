@@ -255,7 +255,7 @@ TEST(LaserCalibration, OneRepeatedPoseIsDegenerate) {
   }
 }
 
-TEST(LaserColor, ParsesNamesAndHues) {
+TEST(LaserHue, ParsesNamesAndHues) {
   EXPECT_EQ(ParseLaserColor("green").hue_deg, 120);
   EXPECT_EQ(ParseLaserColor("-30").hue_deg, 330);
   EXPECT_THROW(ParseLaserColor("purple"), InputError);
