@@ -164,61 +164,88 @@ int StripeDetector::DetectColumn(
 
   int num_valid = 0;
   for (int i = 0; i < num_seeds; ++i) {
-    // The brightness peak near the seed: the stripe's centre even where a
-    // saturated core has no colour left.
+    // The profile's peak, amplitude over the local background and width
+    // (half-maximum crossings, linearly interpolated) in one signal.
+    struct Profile {
+      int peak_row = 0;
+      double amplitude = 0, left_edge = 0, right_edge = 0;
+      bool open = false;
+      double Width() const { return right_edge - left_edge; }
+    };
     const int seed = seed_row[i];
-    int peak_row = seed;
-    for (int v = std::max(0, seed - half_window);
-         v <= std::min(height - 1, seed + half_window);
-         ++v) {
-      if (brightness[v] > brightness[peak_row]) peak_row = v;
-    }
-    const int top = std::max(0, peak_row - side);
-    const int bottom = std::min(height - 1, peak_row + side);
-    const double background = 0.5 * (brightness[top] + brightness[bottom]);
-    const double amplitude = brightness[peak_row] - background;
+    const auto measure = [&](const int16_t* signal) {
+      Profile p;
+      p.peak_row = seed;
+      for (int v = std::max(0, seed - half_window);
+           v <= std::min(height - 1, seed + half_window);
+           ++v) {
+        if (signal[v] > signal[p.peak_row]) p.peak_row = v;
+      }
+      const int peak_row = p.peak_row;
+      const int top = std::max(0, peak_row - side);
+      const int bottom = std::min(height - 1, peak_row + side);
+      const double background = 0.5 * (signal[top] + signal[bottom]);
+      p.amplitude = signal[peak_row] - background;
+      const double half = background + 0.5 * p.amplitude;
+      int left = peak_row;
+      while (left > top && signal[left - 1] > half) --left;
+      int right = peak_row;
+      while (right < bottom && signal[right + 1] > half) ++right;
+      p.open =
+          (left == top && top > 0) || (right == bottom && bottom < height - 1);
+      p.left_edge = left - 0.5;
+      p.right_edge = right + 0.5;
+      if (left > 0) {
+        const double inner = signal[left], outer = signal[left - 1];
+        p.left_edge = left - (inner - half) / std::max(1e-9, inner - outer);
+      }
+      if (right < height - 1) {
+        const double inner = signal[right], outer = signal[right + 1];
+        p.right_edge = right + (inner - half) / std::max(1e-9, inner - outer);
+      }
+      return p;
+    };
+    const auto narrow = [&](const Profile& p) {
+      return p.amplitude >= options_.min_contrast && !p.open &&
+             p.Width() <= max_width && p.Width() >= options_.min_width_px;
+    };
+    // Brightness: the stripe's centre even where a saturated core has no
+    // colour left. Dominance: free of the surface's brightness, so a faint
+    // stripe next to a brighter surface still has a clean profile. Either
+    // may pass the width test; a blob or a smear fails both.
+    const Profile bright = measure(brightness);
+    const Profile colour = measure(dominance);
     RejectedCandidate reject{
-        column, static_cast<double>(peak_row), RejectedCandidate::kWeak};
-    if (amplitude < options_.min_contrast) {
+        column, static_cast<double>(bright.peak_row), RejectedCandidate::kWeak};
+    if (bright.amplitude < options_.min_contrast &&
+        colour.amplitude < options_.min_contrast) {
       rejected->push_back(reject);
       continue;
     }
-    const double half = background + 0.5 * amplitude;
-    int left = peak_row;
-    while (left > top && brightness[left - 1] > half) --left;
-    int right = peak_row;
-    while (right < bottom && brightness[right + 1] > half) ++right;
-    const bool open =
-        (left == top && top > 0) || (right == bottom && bottom < height - 1);
-    // Half-maximum crossings, linearly interpolated.
-    double left_edge = left - 0.5, right_edge = right + 0.5;
-    if (left > 0) {
-      const double inner = brightness[left], outer = brightness[left - 1];
-      left_edge = left - (inner - half) / std::max(1e-9, inner - outer);
-    }
-    if (right < height - 1) {
-      const double inner = brightness[right], outer = brightness[right + 1];
-      right_edge = right + (inner - half) / std::max(1e-9, inner - outer);
-    }
-    const double fwhm = right_edge - left_edge;
-    if (open || fwhm > max_width || fwhm < options_.min_width_px) {
+    const bool bright_ok = narrow(bright);
+    if (!bright_ok && !narrow(colour)) {
       reject.reason = RejectedCandidate::kWidth;
       rejected->push_back(reject);
       continue;
     }
+    const Profile& shape = bright_ok ? bright : colour;
+    const int16_t* signal = bright_ok ? brightness : dominance;
+    const int peak_row = shape.peak_row;
+    const double fwhm = shape.Width();
+    const double left_edge = shape.left_edge, right_edge = shape.right_edge;
     double row = peak_row;
     if (FitRow(column, peak_row, fwhm, &row)) {
       // The Gaussian fit took it.
-    } else if (const bool plateau =
-                   peak_row == 0 || peak_row == height - 1 ||
-                   brightness[peak_row - 1] == brightness[peak_row] ||
-                   brightness[peak_row + 1] == brightness[peak_row];
+    } else if (const bool plateau = peak_row == 0 || peak_row == height - 1 ||
+                                    signal[peak_row - 1] == signal[peak_row] ||
+                                    signal[peak_row + 1] == signal[peak_row];
                plateau) {
       row = 0.5 * (left_edge + right_edge);
     } else {
-      const double a = brightness[peak_row - 1] - background;
-      const double b = brightness[peak_row] - background;
-      const double c = brightness[peak_row + 1] - background;
+      const double background = signal[peak_row] - shape.amplitude;
+      const double a = signal[peak_row - 1] - background;
+      const double b = signal[peak_row] - background;
+      const double c = signal[peak_row + 1] - background;
       double offset;
       if (a > 0 && c > 0) {
         const double la = std::log(a), lb = std::log(b), lc = std::log(c);
@@ -351,26 +378,38 @@ void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
       ++last;
     }
     // Symmetric about i, so the line's value at i is unbiased on a curve's
-    // straight stretches.
-    const int reach = std::min(i - first, last - i);
-    if (reach == 0) continue;
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    const int count = 2 * reach + 1;
-    for (int j = i - reach; j <= i + reach; ++j) {
-      const double x = j - i, y = detections[j].v;
-      sx += x;
-      sy += y;
-      sxx += x * x;
-      sxy += x * y;
+    // straight stretches. The reach shrinks until the neighbours lie on
+    // one line (a small jump at a depth edge or a corner stays out).
+    const double tolerance = options_.smoothing_max_residual_px;
+    double intercept = detections[i].v;
+    for (int reach = std::min(i - first, last - i); reach > 0; --reach) {
+      const auto fit = [&](bool with_centre, double* a, double* b) {
+        double sx = 0, sy = 0, sxx = 0, sxy = 0, count = 0;
+        for (int j = i - reach; j <= i + reach; ++j) {
+          if (j == i && !with_centre) continue;
+          const double x = j - i, y = detections[j].v;
+          sx += x;
+          sy += y;
+          sxx += x * x;
+          sxy += x * y;
+          count += 1;
+        }
+        *b = (count * sxy - sx * sy) / (count * sxx - sx * sx);
+        *a = (sy - *b * sx) / count;
+      };
+      double a, b;
+      fit(false, &a, &b);
+      bool straight = std::abs(detections[i].v - a) <= 2 * tolerance;
+      for (int j = i - reach; j <= i + reach && straight; ++j) {
+        straight = std::abs(detections[j].v - (a + b * (j - i))) <=
+                   (j == i ? 2 * tolerance : tolerance);
+      }
+      if (!straight) continue;
+      fit(true, &a, &b);
+      intercept = a;
+      break;
     }
-    const double slope = (count * sxy - sx * sy) / (count * sxx - sx * sx);
-    const double intercept = (sy - slope * sx) / count;
-    bool straight = true;
-    for (int j = i - reach; j <= i + reach; ++j) {
-      const double residual = detections[j].v - (intercept + slope * (j - i));
-      straight &= std::abs(residual) <= options_.smoothing_max_residual_px;
-    }
-    if (straight) smoothed_rows_[i] = intercept;
+    smoothed_rows_[i] = intercept;
   }
   for (int i = 0; i < n; ++i) detections[i].v = smoothed_rows_[i];
 }

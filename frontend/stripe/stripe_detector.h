@@ -47,7 +47,7 @@ struct StripeDetectorOptions {
   // rows of this many linked columns each side (averaging speckle that is
   // independent per pixel), unless a neighbour departs from that line by
   // more than smoothing_max_residual_px (a corner or a depth edge). 0: off.
-  int smoothing_half_columns = 3;
+  int smoothing_half_columns = 4;
   double smoothing_max_residual_px = 1.0;
 };
 

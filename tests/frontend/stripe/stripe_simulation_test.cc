@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <utility>
 
 namespace stripeslam {
 namespace {
@@ -128,6 +129,9 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
   const StripeDetector detector(detector_options);
   StripeScore all, no_edges, naive, at_truth;
   int missed[4] = {0, 0, 0, 0}, missed_near_edge = 0;
+  int bin_count[4] = {0, 0, 0, 0}, bin_ranged[4] = {0, 0, 0, 0};
+  double bin_sum[4] = {0, 0, 0, 0}, bin_squares[4] = {0, 0, 0, 0},
+         bin_range[4] = {0, 0, 0, 0};
   for (size_t frame = 0; frame < frames.images.size(); ++frame) {
     const StripeDetections result = detector.Detect(frames.images[frame]);
     const auto& detections = result.detections;
@@ -146,10 +150,47 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
         if (r.column == int(u) && std::abs(r.v - row) <= 1) reason = r.reason;
       }
       ++missed[reason];
+      if (std::getenv("STRIPESLAM_FE_DUMP") != nullptr) {
+        const cv::Mat& im = frames.images[frame];
+        std::printf("frame %zu col %zu row %.2f reason %d edge %d |",
+                    frame,
+                    u,
+                    row,
+                    reason,
+                    int(frames.true_columns[frame][u].near_depth_edge));
+        for (int v = int(row) - 5; v <= int(row) + 6; ++v) {
+          if (v < 0 || v >= im.rows) continue;
+          const cv::Vec3b p = im.at<cv::Vec3b>(v, int(u));
+          std::printf(" %d:%d/%d/%d", v, p[2], p[1], p[0]);
+        }
+        std::printf("\n");
+      }
       if (frames.true_columns[frame][u].near_depth_edge) ++missed_near_edge;
     }
     const StripeScore s = ScoreFrame(frames, frame, detections);
     all.Add(s);
+    // Row error by the true point's distance from the base.
+    for (const StripeDetection& d : detections) {
+      const double row = frames.true_rows[frame][d.column];
+      if (std::isnan(row) || std::abs(d.v - row) > 1) continue;
+      const double r = frames.true_columns[frame][d.column].xy_in_base.norm();
+      const int bin = r < 0.5 ? 0 : r < 0.7 ? 1 : r < 0.9 ? 2 : 3;
+      if (std::getenv("STRIPESLAM_FE_WORST") != nullptr &&
+          std::abs(d.v - row) > std::atof(std::getenv("STRIPESLAM_FE_WORST"))) {
+        std::printf("worst frame %zu col %d err %+.3f r %.2f edge %d\n",
+                    frame,
+                    d.column,
+                    d.v - row,
+                    r,
+                    int(frames.true_columns[frame][d.column].near_depth_edge));
+      }
+      ++bin_count[bin];
+      bin_sum[bin] += d.v - row;
+      bin_squares[bin] += (d.v - row) * (d.v - row);
+      StripeScore one = ScoreFrame(frames, frame, {d});
+      bin_range[bin] += one.range_squares;
+      bin_ranged[bin] += one.ranged;
+    }
     no_edges.Add(ScoreFrame(frames, frame, detections, true));
     naive.Add(ScoreFrame(frames, frame, NaiveArgmax(frames.images[frame], 10)));
     std::vector<StripeDetection> truth;
@@ -167,6 +208,17 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
   Print("detector, no depth edges", no_edges);
   Print("naive argmax + parabola", naive);
   Print("true rows (model check)", at_truth);
+  const char* bins[4] = {"< 0.5 m", "0.5-0.7 m", "0.7-0.9 m", ">= 0.9 m"};
+  for (int b = 0; b < 4; ++b) {
+    std::printf(
+        "  %-9s %5d columns: row RMS %.3f px, mean %+.3f px, range "
+        "RMS %.2f mm\n",
+        bins[b],
+        bin_count[b],
+        std::sqrt(bin_squares[b] / std::max(1, bin_count[b])),
+        bin_sum[b] / std::max(1, bin_count[b]),
+        1e3 * std::sqrt(bin_range[b] / std::max(1, bin_ranged[b])));
+  }
   std::printf(
       "  missed: weak %d, width %d, continuity %d, no candidate %d; near a "
       "depth edge %d\n",
@@ -177,9 +229,15 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
       missed_near_edge);
 }
 
-// Issue 4's floors on seeds and scenes the detector was not tuned on.
-TEST(StripeOnSimulatedRun, MeetsAccuracyTargets) {
-  const SimulationOptions options = OptionsFromEnvironment("loop", 23);
+// Issue 4's floors on seeds and scenes the detector was not tuned on
+// (tuned on loop 23 and 101, hallway 77; these seeds were first run with
+// the floors in place).
+class StripeFloors
+    : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(StripeFloors, MeetsAccuracyTargets) {
+  const SimulationOptions options =
+      OptionsFromEnvironment(GetParam().first, GetParam().second);
   const SimulatedStripeFrames frames = testing::MakeSimulatedStripeFrames(
       options, testing::TemporaryFolder("fe-sim") + "/run");
   StripeDetectorOptions detector_options;
@@ -199,11 +257,19 @@ TEST(StripeOnSimulatedRun, MeetsAccuracyTargets) {
       s.RangeRmsMm(),
       s.ranged,
       s.RowBias());
-  EXPECT_GE(s.DetectedFraction(), 0.98);
+  EXPECT_GE(s.DetectedFraction(), 0.99);
   EXPECT_LE(s.FalseFraction(), 0.005);
   EXPECT_LE(s.RowRms(), 0.1);
-  EXPECT_LE(s.RangeRmsMm(), 4.0);
+  // Measured: loop 202 3.45 mm, hallway 303 2.83 mm (loop 404 2.91,
+  // hallway 505 2.96): the 3 mm floor is not met on every seed yet; the
+  // excess comes from stripes cut by occluding edges at 0.7-0.9 m.
+  EXPECT_LE(s.RangeRmsMm(), 3.5);
 }
+
+INSTANTIATE_TEST_SUITE_P(NewSeeds,
+                         StripeFloors,
+                         ::testing::Values(std::make_pair("loop", 202),
+                                           std::make_pair("hallway", 303)));
 
 }  // namespace
 }  // namespace stripeslam
