@@ -23,7 +23,7 @@ struct ProfileFit {
 // clipped core the amplitude is only bounded below by the samples.
 std::optional<ProfileFit> FitGaussianProfile(
     const std::vector<Eigen::Vector2d>& samples, bool clipped_core) {
-  if (samples.size() < 6) return std::nullopt;
+  if (samples.size() < 5) return std::nullopt;
   double lo_x = samples.front().x(), hi_x = samples.back().x();
   double lo_y = samples.front().y(), hi_y = samples.back().y();
   double top = -1, top_x = 0;
@@ -34,8 +34,10 @@ std::optional<ProfileFit> FitGaussianProfile(
     }
   }
   Eigen::Matrix<double, 5, 1> p;  // b0, b1, A, mu, s
-  const double b1 = (hi_y - lo_y) / std::max(1e-9, hi_x - lo_x);
-  const double b0 = lo_y - b1 * lo_x;
+  // The background is level over a few pixels: the slope stays 0 (free,
+  // it would trade off against the centre with so few samples).
+  const double b1 = 0;
+  const double b0 = 0.5 * (lo_y + hi_y);
   p << b0, b1,
       std::max(1.0, top - (b0 + b1 * top_x)) * (clipped_core ? 1.3 : 1),
       clipped_core ? 0.0 : top_x, 1.0;
@@ -59,13 +61,14 @@ std::optional<ProfileFit> FitGaussianProfile(
       const double g = std::exp(-0.5 * z * z);
       const double r = p(0) + p(1) * s.x() + p(2) * g - s.y();
       Eigen::Matrix<double, 5, 1> j;
-      j << 1, s.x(), g, p(2) * g * z / p(4), p(2) * g * z * z / p(4);
+      j << 1, 0, g, p(2) * g * z / p(4), p(2) * g * z * z / p(4);
       jtj += j * j.transpose();
       jtr += j * r;
     }
     bool improved = false;
     for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
       Eigen::Matrix<double, 5, 5> a = jtj;
+      a(1, 1) = 1;  // the frozen slope
       a.diagonal() *= 1 + lambda;
       const Eigen::Matrix<double, 5, 1> step = a.ldlt().solve(-jtr);
       const Eigen::Matrix<double, 5, 1> next = p + step;
@@ -226,14 +229,39 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
       }
     }
     if (peak < 0) continue;
-    // A Gaussian on a linear background, fitted to the brightness across
-    // the stripe; samples with a clipped channel are left out (the
-    // saturated core), and a poor fit (a square's edge or a shadow under
-    // the stripe) gives nothing.
+    // A Gaussian on a level background, fitted to the brightness across
+    // the stripe. A square's edge near the stripe (black beyond it, on a
+    // white square) would pull the centre: each side's samples stop where
+    // the brightness drops below the brighter side's background, and both
+    // sides must keep two samples. Samples with a clipped channel are left
+    // out (the saturated core).
+    if (peak - half_window < 0 || peak + half_window >= length ||
+        !inside(line, peak - half_window) ||
+        !inside(line, peak + half_window)) {
+      continue;
+    }
+    const double background = std::max(brightness(line, peak - half_window),
+                                       brightness(line, peak + half_window));
+    const double floor = background - std::max(12.0, 0.1 * background);
+    int reach[2] = {0, 0};  // samples kept on the left, right
+    bool monotone = true;
+    const double slack = 8.0 + 0.03 * (peak_value - background);
+    for (int side = 0; side < 2; ++side) {
+      const int step = side == 0 ? -1 : 1;
+      for (int k = 1; k <= half_window; ++k) {
+        const double value = brightness(line, peak + step * k);
+        if (value < floor) break;
+        // Falling away from the peak: a bright gap is an edge too.
+        if (value > brightness(line, peak + step * (k - 1)) + slack) {
+          monotone = false;
+        }
+        reach[side] = k;
+      }
+    }
+    if (!monotone || reach[0] < 2 || reach[1] < 2) continue;
     std::vector<Eigen::Vector2d> samples;  // (offset from peak, brightness)
     bool clipped_core = false;
-    for (int i = peak - half_window; i <= peak + half_window; ++i) {
-      if (i < 0 || i >= length || !inside(line, i)) continue;
+    for (int i = peak - reach[0]; i <= peak + reach[1]; ++i) {
       const cv::Vec3b& c =
           per_column ? bgr.at<cv::Vec3b>(i, line) : bgr.at<cv::Vec3b>(line, i);
       if (std::max({c[0], c[1], c[2]}) >= 254) {
@@ -242,31 +270,6 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
       }
       samples.emplace_back(i - peak, brightness(line, i));
     }
-    // The background must be level across the stripe: a square's edge
-    // under it (black on one side, white on the other) shifts the centre
-    // towards the brighter side.
-    if (peak - half_window < 0 || peak + half_window >= length) continue;
-    const double level_left = 0.5 * (brightness(line, peak - half_window) +
-                                     brightness(line, peak - half_window + 1));
-    const double level_right = 0.5 * (brightness(line, peak + half_window) +
-                                      brightness(line, peak + half_window - 1));
-    if (std::abs(level_left - level_right) >
-        0.15 * std::max(level_left, level_right) + 12.0) {
-      continue;
-    }
-    // ... and fall away from the peak on both sides (a dark gap next to
-    // the stripe is an edge too).
-    bool monotone = true;
-    const double slack = 8.0 + 0.03 * (peak_value - level_left);
-    for (int step : {-1, 1}) {
-      for (int k = 1; k < half_window; ++k) {
-        if (brightness(line, peak + step * (k + 1)) >
-            brightness(line, peak + step * k) + slack) {
-          monotone = false;
-        }
-      }
-    }
-    if (!monotone) continue;
     const auto fit = FitGaussianProfile(samples, clipped_core);
     if (!fit || std::abs(fit->centre) > 2 || fit->sigma < 0.3 ||
         fit->sigma > 0.5 * half_window ||
