@@ -234,12 +234,11 @@ int StripeDetector::DetectColumn(
     const double fwhm = shape.Width();
     const double left_edge = shape.left_edge, right_edge = shape.right_edge;
     double row = peak_row;
-    if (FitRow(column, peak_row, fwhm, &row)) {
-      // The Gaussian fit took it.
-    } else if (const bool plateau = peak_row == 0 || peak_row == height - 1 ||
-                                    signal[peak_row - 1] == signal[peak_row] ||
-                                    signal[peak_row + 1] == signal[peak_row];
-               plateau) {
+    // A rough row for linking; FitRow refines the chosen candidates only.
+    if (const bool plateau = peak_row == 0 || peak_row == height - 1 ||
+                             signal[peak_row - 1] == signal[peak_row] ||
+                             signal[peak_row + 1] == signal[peak_row];
+        plateau) {
       row = 0.5 * (left_edge + right_edge);
     } else {
       const double background = signal[peak_row] - shape.amplitude;
@@ -261,7 +260,7 @@ int StripeDetector::DetectColumn(
     const double narrowness = 1.0 - std::pow(fwhm / max_width, 4);
     const double quality = std::clamp(strength * narrowness, 1e-3, 1.0);
     // Insert by contrast, strongest first.
-    Candidate candidate{row, quality, seed_contrast[i]};
+    Candidate candidate{row, quality, seed_contrast[i], peak_row, fwhm};
     int position = num_valid;
     while (position > 0 &&
            candidates[position - 1].contrast < candidate.contrast) {
@@ -472,8 +471,10 @@ void StripeDetector::Detect(const cv::Mat& bgr,
     if (chosen_[column] < 0) continue;
     const Candidate& c = candidates_[column * kMaxCandidates + chosen_[column]];
     if (accepted_[column]) {
+      double row = c.v;
+      if (!FitRow(column, c.peak_row, c.fwhm, &row)) row = c.v;
       result->detections.push_back(
-          {column, static_cast<double>(column), c.v, c.quality});
+          {column, static_cast<double>(column), row, c.quality});
     } else {
       result->rejected.push_back({column, c.v, RejectedCandidate::kContinuity});
     }

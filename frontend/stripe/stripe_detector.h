@@ -81,11 +81,16 @@ struct StripeDetections {
 // of D smoothed [1 2 1] that rise above D on both sides (so the edge of a
 // red region is not a stripe). S shapes them: a red stripe and a pink,
 // saturated one (white core, red halo: D dips in the middle, S does not)
-// both peak in S at the centre. The row is a Gaussian fit through the log
-// of S above the local background at the peak, or the midpoint of the
-// half-maximum crossings on a saturated plateau. Profiles wider than
-// max_width_px are rejected (blobs, smears); so are runs of columns that
-// do not link to enough neighbours (speckle, scattered distractors).
+// both peak in S at the centre. A candidate passes when its profile in S
+// or in D is narrow (a faint stripe beside a brighter surface is clean in
+// D); profiles wider than max_width_px in both are rejected (blobs,
+// smears); so are runs of columns that do not link to enough neighbours
+// (speckle, scattered distractors). The chosen candidate's row is a
+// weighted Gaussian fit (least squares on log D above a linear background,
+// clipped rows left out; 3-point or half-maximum midpoint as fallback),
+// then a line fit along the stripe over up to smoothing_half_columns
+// linked columns each side (averages speckle, which is independent per
+// pixel; the reach shrinks at jumps and corners).
 //
 // Reuses internal buffers: one detector per thread.
 class StripeDetector {
@@ -104,9 +109,11 @@ class StripeDetector {
 
  private:
   struct Candidate {
-    double v = 0;
+    double v = 0;  // rough (3-point) row; the fit refines the chosen one
     double quality = 0;
     int contrast = 0;
+    int peak_row = 0;
+    double fwhm = 0;
   };
   void ComputeSignals(const cv::Mat& bgr) const;
   // The weighted Gaussian fit around `centre` of one column; false when
