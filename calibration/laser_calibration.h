@@ -20,7 +20,7 @@ struct LaserCalibrationOptions {
   LaserHue color;
   int min_views = 3;
   int min_stripe_pixels = 10;  // per view, else "no stripe"
-  double ransac_threshold_m = 0.002;
+  double ransac_threshold_m = 0.001;
   double min_spread_m = 0.003;  // across the stripe lines
 };
 
