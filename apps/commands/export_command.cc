@@ -55,6 +55,7 @@ int RunExport(const ExportArgs& args) {
       render.value("max_range_meters", options.max_range_meters));
   options.formats = args.format;
   options.write_saved_state = false;  // OUT/result/ is the source here
+  options.new_result = false;         // the other formats stay current
   try {
     options.Check();
   } catch (const std::invalid_argument& error) {

@@ -183,24 +183,47 @@ void WriteSmoothingOutputs(const SmoothingResult& result,
   }
   // Outputs of an earlier, different result that this one does not give
   // (a calibration.yaml of a stripe run, then a CARMEN log into the same
-  // OUT) must not survive looking current. Formats not asked for are kept:
-  // `export --format pgm` re-renders only the map of the same result.
+  // OUT) must not survive looking current. When re-rendering the saved
+  // result (export), the formats not asked for are of the same result and
+  // stay: `export --format pgm` re-renders only the map.
   MakeDirectories(out_dir);
   const std::set<std::string> earlier = EarlierOutputs(out_dir);
   std::vector<std::string> kept;
+  auto remove_stale = [](const std::string& file) {
+    std::error_code error;
+    std::filesystem::remove(file, error);
+    if (error) {
+      throw std::runtime_error("cannot remove the stale " + file + ": " +
+                               error.message());
+    }
+  };
   for (const auto& [name, format] : OutputFiles()) {
     if (!earlier.count(name)) continue;
     std::error_code error;
-    if (!formats.count(format)) {
+    if (!options.new_result && !formats.count(format)) {
       if (std::filesystem::is_regular_file(path(name.c_str()), error)) {
         kept.push_back(name);
       }
     } else if (!produced(format)) {
-      std::filesystem::remove(path(name.c_str()), error);
-      if (error) {
-        throw std::runtime_error("cannot remove the stale " +
-                                 path(name.c_str()) + ": " + error.message());
+      remove_stale(path(name.c_str()));
+    }
+  }
+  if (options.new_result && !options.write_saved_state) {
+    // A saved result of an earlier run would be re-rendered as this one.
+    const std::filesystem::path saved =
+        std::filesystem::path(out_dir) / "result";
+    std::error_code error;
+    if (std::filesystem::is_regular_file(saved / "manifest.json", error)) {
+      remove_stale((saved / "manifest.json").string());  // first: see below
+      for (const char* name : {"trajectory.csv",
+                               "initial_trajectory.csv",
+                               "scans.bin",
+                               "graph.bin",
+                               "report.json",
+                               "calibration.yaml"}) {
+        remove_stale((saved / name).string());
       }
+      std::filesystem::remove(saved, error);  // only if now empty
     }
   }
   if (grid) {

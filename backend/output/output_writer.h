@@ -20,6 +20,12 @@ struct OutputOptions {
   std::string formats = "all";
   // Also write OUT/result/ (the state `stripeslam export` reads).
   bool write_saved_state = true;
+  // True (smooth): the result is a new one, so every earlier stripeslam
+  // output in OUT that it does not write is stale and removed (OUT/result/
+  // too when write_saved_state is false). False (export re-rendering the
+  // saved result): outputs of the formats not asked for are of the same
+  // result and stay.
+  bool new_result = true;
   // The grid's sensor model; its resolution and max range are replaced by
   // the two fields above.
   OccupancyGridOptions grid;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -135,18 +136,64 @@ class BadInputTest : public ::testing::Test {
 
   bool Listed(const std::string& name) const { return listed_.count(name) > 0; }
 
-  // Runs `spec` on `input`; checks exit code 1, a message naming
-  // `named_in_message`, no output, input unchanged, no crash.
+  // Queues `spec` on `input` for RunQueued(), which checks exit code 1, a
+  // message naming `named_in_message`, no output, input unchanged, no
+  // crash. Queued cases run a few at a time: each has its own output
+  // folder, and the inputs they share are only read.
+  void Queue(const CommandSpec& spec,
+             const std::string& input,
+             const std::string& label,
+             const std::string& named_in_message = "") {
+    PendingCase pending;
+    pending.spec = spec;
+    pending.input = input;
+    pending.label = label;
+    pending.named = named_in_message.empty() ? input : named_in_message;
+    pending.out_root = root_ + "/out_" + std::to_string(case_++);
+    fs::create_directories(pending.out_root);
+    const std::string out =
+        pending.out_root + (spec.writes_folder ? "/result" : "/output.file");
+    pending.input_before = HashTree(input);
+    pending.args = Arguments(spec, input, out);
+    pending_.push_back(std::move(pending));
+  }
+
+  void RunQueued() {
+    std::vector<std::vector<std::string>> commands;
+    for (const PendingCase& pending : pending_) {
+      commands.push_back(pending.args);
+    }
+    const std::vector<CliResult> results = RunStripeslamBatch(commands);
+    for (size_t i = 0; i < pending_.size(); ++i) {
+      Check(pending_[i], results[i]);
+    }
+    pending_.clear();
+  }
+
   void ExpectRejected(const CommandSpec& spec,
                       const std::string& input,
                       const std::string& label,
                       const std::string& named_in_message = "") {
-    const std::string out_root = root_ + "/out_" + std::to_string(case_++);
-    fs::create_directories(out_root);
-    const std::string out =
-        out_root + (spec.writes_folder ? "/result" : "/output.file");
-    const auto input_before = HashTree(input);
-    const CliResult result = RunStripeslam(Arguments(spec, input, out));
+    Queue(spec, input, label, named_in_message);
+    RunQueued();
+  }
+
+  std::string root_;
+  std::set<std::string> listed_;
+  int case_ = 0;
+
+ private:
+  struct PendingCase {
+    CommandSpec spec;
+    std::string input, label, named, out_root;
+    std::map<std::string, uint64_t> input_before;
+    std::vector<std::string> args;
+  };
+
+  void Check(const PendingCase& pending, const CliResult& result) {
+    const CommandSpec& spec = pending.spec;
+    const std::string& input = pending.input;
+    const std::string& out_root = pending.out_root;
     if (result.exit_code == 3 &&
         result.err.find("not built yet") != std::string::npos) {
       std::printf("[ note ] skipped: %s", result.err.c_str());
@@ -155,14 +202,13 @@ class BadInputTest : public ::testing::Test {
     }
     const std::string what = "stripeslam " + spec.args[0] + " " +
                              (spec.args.size() > 1 ? spec.args[1] : "") +
-                             " on " + label + " (" + input + ")";
+                             " on " + pending.label + " (" + input + ")";
     std::vector<std::string> problems;
     if (result.exit_code != 1) {
       problems.push_back("exit code " + std::to_string(result.exit_code) +
                          ", expected 1");
     }
-    const std::string named =
-        named_in_message.empty() ? input : named_in_message;
+    const std::string& named = pending.named;
     // inspect reports the problems it finds in its summary on stdout.
     const std::string message =
         spec.name == "inspect" ? result.err + result.out : result.err;
@@ -180,9 +226,10 @@ class BadInputTest : public ::testing::Test {
     if (!HashTree(out_root).empty()) {
       problems.push_back("left output behind in " + out_root);
     }
-    if (HashTree(input) != input_before)
+    if (HashTree(input) != pending.input_before)
       problems.push_back("changed its input");
-    const bool known = KnownIssues().count(spec.name + ": " + label) > 0;
+    const bool known =
+        KnownIssues().count(spec.name + ": " + pending.label) > 0;
     for (const std::string& problem : problems) {
       if (known) {
         std::printf("[ known issue ] %s: %s\n", what.c_str(), problem.c_str());
@@ -196,13 +243,12 @@ class BadInputTest : public ::testing::Test {
     fs::remove_all(out_root);
   }
 
-  std::string root_;
-  std::set<std::string> listed_;
-  int case_ = 0;
+  std::vector<PendingCase> pending_;
 };
 
 TEST_F(BadInputTest, BrokenFilesAreRejectedByEveryCommand) {
   const bool chmod_works = ChmodDeniesReads(root_);
+  std::vector<std::string> denied;  // readable again once the cases ran
   int commands_run = 0;
   for (const CommandSpec& spec : Specs()) {
     if (!Listed(spec.name)) continue;
@@ -212,11 +258,11 @@ TEST_F(BadInputTest, BrokenFilesAreRejectedByEveryCommand) {
       if (kind == "result") {
         // A smooth --out folder that is not one.
         const std::string base = root_ + "/result_" + spec.name;
-        ExpectRejected(spec, base + "_missing", "a missing folder");
+        Queue(spec, base + "_missing", "a missing folder");
         WriteFile(base + "_file", Junk(1000, 6, true));
-        ExpectRejected(spec, base + "_file", "a file, not a folder");
+        Queue(spec, base + "_file", "a file, not a folder");
         fs::create_directories(base + "_empty");
-        ExpectRejected(spec, base + "_empty", "an empty folder");
+        Queue(spec, base + "_empty", "an empty folder");
         for (const char* name : {"manifest.json",
                                  "trajectory.csv",
                                  "initial_trajectory.csv",
@@ -226,39 +272,41 @@ TEST_F(BadInputTest, BrokenFilesAreRejectedByEveryCommand) {
           WriteFile(base + "_junk/result/" + std::string(name),
                     Junk(700, 7, false));
         }
-        ExpectRejected(spec, base + "_junk", "a result/ of junk");
+        Queue(spec, base + "_junk", "a result/ of junk");
         continue;
       }
       const std::string base = root_ + "/" + kind;
       const std::string ext = Extension(kind);
-      ExpectRejected(spec, base + "_missing" + ext, "a missing file");
+      Queue(spec, base + "_missing" + ext, "a missing file");
       WriteFile(base + "_empty" + ext, "");
       if (spec.name != "config") {  // an empty config keeps the defaults
-        ExpectRejected(spec, base + "_empty" + ext, "an empty file");
+        Queue(spec, base + "_empty" + ext, "an empty file");
       }
       WriteFile(base + "_junk" + ext, Junk(4096, 1, false));
-      ExpectRejected(spec, base + "_junk" + ext, "binary junk");
+      Queue(spec, base + "_junk" + ext, "binary junk");
       WriteFile(base + "_text" + ext, Junk(4096, 2, true));
-      ExpectRejected(spec, base + "_text" + ext, "text junk");
+      Queue(spec, base + "_text" + ext, "text junk");
       fs::create_directories(base + "_folder" + ext);
-      ExpectRejected(spec, base + "_folder" + ext, "a folder, not a file");
+      Queue(spec, base + "_folder" + ext, "a folder, not a file");
       if (kind == "scene") continue;  // no valid text of our own
       const std::string valid = ValidText(kind);
       WriteFile(base + "_truncated" + ext,
                 valid.substr(0, valid.size() * 2 / 3));
       if (kind != "csv") {
-        ExpectRejected(spec, base + "_truncated" + ext, "a truncated file");
+        Queue(spec, base + "_truncated" + ext, "a truncated file");
       }
       WriteFile(base + "_nan" + ext, WithNan(kind));
-      ExpectRejected(spec, base + "_nan" + ext, "NaN values");
+      Queue(spec, base + "_nan" + ext, "NaN values");
       if (chmod_works) {
         WriteFile(base + "_denied" + ext, valid);
         ::chmod((base + "_denied" + ext).c_str(), 0);
-        ExpectRejected(spec, base + "_denied" + ext, "an unreadable file");
-        ::chmod((base + "_denied" + ext).c_str(), 0644);
+        Queue(spec, base + "_denied" + ext, "an unreadable file");
+        denied.push_back(base + "_denied" + ext);
       }
     }
   }
+  RunQueued();
+  for (const std::string& path : denied) ::chmod(path.c_str(), 0644);
   EXPECT_GT(commands_run, 0);
   if (!chmod_works) {
     std::printf(
@@ -278,8 +326,9 @@ TEST_F(BadInputTest, HugeJunkIsRejectedWithoutCrashing) {
     }
     const std::string path = root_ + "/huge" + Extension(kind);
     if (!fs::exists(path)) WriteFile(path, Junk(50 << 20, 3, true));
-    ExpectRejected(spec, path, "50 MB of junk");
+    Queue(spec, path, "50 MB of junk");
   }
+  RunQueued();
 }
 
 // A run folder with one thing broken.
@@ -381,16 +430,17 @@ TEST_F(BadInputTest, BrokenRunFoldersAreRejected) {
       const std::string run =
           WriteSampleRun(root_ + "/run_" + spec.name + std::to_string(index++));
       corruption.apply(run);
-      ExpectRejected(spec,
-                     run,
-                     corruption.label,
-                     corruption.broken_file.empty()
-                         ? run
-                         : run + "/" + corruption.broken_file);
+      Queue(spec,
+            run,
+            corruption.label,
+            corruption.broken_file.empty()
+                ? run
+                : run + "/" + corruption.broken_file);
     }
     fs::create_directories(root_ + "/empty_run");
-    ExpectRejected(spec, root_ + "/empty_run", "an empty folder");
+    Queue(spec, root_ + "/empty_run", "an empty folder");
   }
+  RunQueued();
   if (commands_run == 0) GTEST_SKIP() << "no command reads run folders yet";
 }
 

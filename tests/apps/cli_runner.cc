@@ -1,5 +1,7 @@
 #include "tests/apps/cli_runner.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -7,7 +9,9 @@
 #include <stdexcept>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
+#include <vector>
 
 namespace stripeslam::testing {
 namespace {
@@ -24,10 +28,18 @@ std::string ShellQuote(const std::string& text) {
   return quoted + "'";
 }
 
-uint64_t Fnv1a(const std::string& bytes) {
+// FNV-1a over a file's bytes, read in blocks: the 50 MB inputs of the
+// huge-junk cases are hashed twice each, so this must not copy them.
+uint64_t HashFile(const std::string& path) {
   uint64_t hash = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    hash = (hash ^ c) * 1099511628211ull;
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> block(1 << 20);
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const std::streamsize count = in.gcount();
+    for (std::streamsize i = 0; i < count; ++i) {
+      hash = (hash ^ static_cast<unsigned char>(block[i])) * 1099511628211ull;
+    }
   }
   return hash;
 }
@@ -43,7 +55,7 @@ std::string StripeslamBinary() {
 }
 
 CliResult RunStripeslam(const std::vector<std::string>& args) {
-  static int counter = 0;
+  static std::atomic<int> counter{0};
   const std::filesystem::path scratch =
       std::filesystem::temp_directory_path() /
       ("stripeslam_cli_" + std::to_string(::getpid()) + "_" +
@@ -63,6 +75,30 @@ CliResult RunStripeslam(const std::vector<std::string>& args) {
   std::filesystem::remove(scratch.string() + ".out");
   std::filesystem::remove(scratch.string() + ".err");
   return result;
+}
+
+std::vector<CliResult> RunStripeslamBatch(
+    const std::vector<std::vector<std::string>>& commands) {
+  std::vector<CliResult> results(commands.size());
+  // Most of a case is the binary's start-up (~150 shared libraries), so a
+  // few at a time pay off even on two cores.
+  size_t workers = std::min<size_t>(
+      commands.size(),
+      std::clamp<size_t>(std::thread::hardware_concurrency(), 2, 4));
+  // STRIPESLAM_TEST_JOBS=N overrides (1: one at a time, for timing).
+  if (const char* jobs = std::getenv("STRIPESLAM_TEST_JOBS")) {
+    workers = std::clamp<size_t>(std::strtoul(jobs, nullptr, 10), 1, 16);
+  }
+  std::atomic<size_t> next{0};
+  auto work = [&]() {
+    for (size_t i = next++; i < commands.size(); i = next++) {
+      results[i] = RunStripeslam(commands[i]);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (size_t k = 0; k < workers; ++k) threads.emplace_back(work);
+  for (std::thread& thread : threads) thread.join();
+  return results;
 }
 
 std::vector<std::string> ListedSubcommands() {
@@ -100,7 +136,7 @@ std::map<std::string, uint64_t> HashTree(const std::string& path) {
   std::map<std::string, uint64_t> hashes;
   std::error_code error;
   if (std::filesystem::is_regular_file(path, error)) {
-    hashes["."] = Fnv1a(ReadFile(path));
+    hashes["."] = HashFile(path);
     return hashes;
   }
   if (!std::filesystem::is_directory(path, error)) return hashes;
@@ -109,7 +145,7 @@ std::map<std::string, uint64_t> HashTree(const std::string& path) {
     const std::string relative =
         std::filesystem::relative(entry.path(), path).string();
     if (entry.is_regular_file()) {
-      hashes[relative] = Fnv1a(ReadFile(entry.path().string()));
+      hashes[relative] = HashFile(entry.path().string());
     } else {
       hashes[relative + "/"] = 0;
     }
@@ -127,10 +163,15 @@ void WriteFile(const std::string& path, const std::string& contents) {
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return "";
+  const std::streamoff size = in.tellg();
+  if (size <= 0) return "";
+  std::string contents(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  in.read(contents.data(), size);
+  contents.resize(static_cast<size_t>(in.gcount()));
+  return contents;
 }
 
 std::string Junk(size_t size, uint64_t seed, bool text) {

@@ -20,6 +20,13 @@ std::string StripeslamBinary();
 // captured, STRIPESLAM_QUIET=1 and no terminal.
 CliResult RunStripeslam(const std::vector<std::string>& args);
 
+// Runs every command line of `commands` as RunStripeslam does, several at
+// a time (each is its own process with its own files; the results come
+// back in the order given, whatever order the processes finish in).
+// STRIPESLAM_TEST_JOBS=N sets how many at a time (default 2 to 4).
+std::vector<CliResult> RunStripeslamBatch(
+    const std::vector<std::vector<std::string>>& commands);
+
 // The subcommands listed by `stripeslam --help`.
 std::vector<std::string> ListedSubcommands();
 

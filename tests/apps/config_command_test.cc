@@ -74,11 +74,18 @@ TEST_F(ConfigCommandTest, RejectsBadFilesWithFileAndLine) {
       {"output:\n  formats: \"csv,jpeg\"\n", "jpeg", 0},
       {"- just\n- a list\n", "mapping", 1},
   };
-  int index = 0;
+  std::vector<std::string> paths;
+  std::vector<std::vector<std::string>> commands;
   for (const BadConfig& bad : cases) {
-    const std::string path =
-        Write("bad" + std::to_string(index++) + ".yaml", bad.text);
-    const CliResult check = RunStripeslam({"config", "--check", path});
+    paths.push_back(
+        Write("bad" + std::to_string(paths.size()) + ".yaml", bad.text));
+    commands.push_back({"config", "--check", paths.back()});
+  }
+  const std::vector<CliResult> checks = RunStripeslamBatch(commands);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    const BadConfig& bad = cases[i];
+    const std::string& path = paths[i];
+    const CliResult& check = checks[i];
     EXPECT_EQ(check.exit_code, 1) << bad.text;
     const std::string where =
         bad.line > 0 ? path + ":" + std::to_string(bad.line) + ":" : path;

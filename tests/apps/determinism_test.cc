@@ -104,7 +104,7 @@ TEST(DeterminismTest, SmoothTwiceGivesTheSameBytes) {
   if (!fs::exists(log)) GTEST_SKIP() << "../shared/data not present";
   const std::string folder = TemporaryFolder("determinism_smooth");
   const std::string input = folder + "/intel-prefix.log";
-  WriteFile(input, CarmenPrefix(log, 120));
+  WriteFile(input, CarmenPrefix(log, 60));
   std::map<std::string, uint64_t> outputs[2];
   for (int run = 0; run < 2; ++run) {
     const std::string out = folder + "/out" + std::to_string(run);

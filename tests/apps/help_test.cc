@@ -16,8 +16,13 @@ TEST(HelpTest, ListsTheSubcommands) {
 }
 
 TEST(HelpTest, EverySubcommandHelpHasAnExample) {
-  for (const std::string& name : ListedSubcommands()) {
-    const CliResult help = RunStripeslam({name, "--help"});
+  const std::vector<std::string> names = ListedSubcommands();
+  std::vector<std::vector<std::string>> commands;
+  for (const std::string& name : names) commands.push_back({name, "--help"});
+  const std::vector<CliResult> helps = RunStripeslamBatch(commands);
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string& name = names[i];
+    const CliResult& help = helps[i];
     EXPECT_EQ(help.exit_code, 0) << name;
     EXPECT_NE(help.out.find("Example"), std::string::npos)
         << "stripeslam " << name << " --help has no example line:\n"
@@ -26,14 +31,24 @@ TEST(HelpTest, EverySubcommandHelpHasAnExample) {
 }
 
 TEST(HelpTest, UsageErrorsExitWithTwo) {
-  EXPECT_EQ(RunStripeslam({}).exit_code, 2);
-  EXPECT_EQ(RunStripeslam({"no-such-command"}).exit_code, 2);
-  EXPECT_EQ(RunStripeslam({"--threads", "0", "inspect", "x"}).exit_code, 2);
-  EXPECT_EQ(RunStripeslam({"--threads", "many", "inspect", "x"}).exit_code, 2);
-  for (const std::string& name : ListedSubcommands()) {
-    const CliResult result = RunStripeslam({name, "--no-such-flag"});
-    EXPECT_EQ(result.exit_code, 2) << name << ": " << result.err;
-    EXPECT_FALSE(result.err.empty()) << name;
+  std::vector<std::vector<std::string>> commands = {
+      {},
+      {"no-such-command"},
+      {"--threads", "0", "inspect", "x"},
+      {"--threads", "many", "inspect", "x"}};
+  const size_t first_flag_case = commands.size();
+  const std::vector<std::string> names = ListedSubcommands();
+  for (const std::string& name : names) {
+    commands.push_back({name, "--no-such-flag"});
+  }
+  const std::vector<CliResult> results = RunStripeslamBatch(commands);
+  for (size_t i = 0; i < first_flag_case; ++i) {
+    EXPECT_EQ(results[i].exit_code, 2) << "case " << i;
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    const CliResult& result = results[first_flag_case + i];
+    EXPECT_EQ(result.exit_code, 2) << names[i] << ": " << result.err;
+    EXPECT_FALSE(result.err.empty()) << names[i];
   }
 }
 

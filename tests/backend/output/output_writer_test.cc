@@ -310,6 +310,7 @@ TEST(OutputWriter, OutputsOfAnEarlierDifferentRunDoNotSurvive) {
   OutputOptions some;
   some.formats = "pgm,report";
   some.write_saved_state = false;
+  some.new_result = false;
   WriteSmoothingOutputs(laser, out.path().string(), some);
   EXPECT_TRUE(fs::exists(out.path() / "trajectory.csv"));
   EXPECT_TRUE(fs::exists(out.path() / "map.png"));
@@ -323,6 +324,18 @@ TEST(OutputWriter, OutputsOfAnEarlierDifferentRunDoNotSurvive) {
   WriteSmoothingOutputs(laser, out.path().string(), some);
   EXPECT_FALSE(fs::exists(out.path() / "calibration.yaml"));
   EXPECT_TRUE(fs::exists(out.path() / "points.ply"));  // format not asked
+
+  // A NEW result with only some formats (smooth with output.formats) and
+  // no saved state leaves nothing of the earlier result behind.
+  OutputOptions only_csv;
+  only_csv.formats = "csv,report";
+  only_csv.write_saved_state = false;
+  WriteSmoothingOutputs(laser, out.path().string(), only_csv);
+  EXPECT_EQ(PresentOutputs(out.path()),
+            (std::set<std::string>{"trajectory.csv", "report.json"}));
+  EXPECT_EQ(ListedOutputs(out.path()), PresentOutputs(out.path()));
+  EXPECT_FALSE(fs::exists(out.path() / "result"));
+  EXPECT_EQ(ReadFile(out.path() / "notes.txt"), "mine");
 }
 
 TEST(OutputWriter, FilesOfAnotherProgramAreNeverRemoved) {
