@@ -12,6 +12,7 @@ add_library(stripeslam_backend STATIC
   scan_matching/scan_matcher.cc
   laser_slam/carmen_pipeline.cc
   laser_slam/carmen_summary.cc
+  laser_slam/scan_slam.cc
   laser_slam/laser_pose_graph.cc
   laser_slam/laser_slam_options.cc
   laser_slam/loop_closure.cc
@@ -29,6 +30,7 @@ add_library(stripeslam_backend STATIC
   output/text_format.cc
   output/trajectory_files.cc
   report/html_report.cc
+  stripe_slam/floor_hits.cc
   stripe_slam/point_associations.cc
   stripe_slam/stripe_slam_options.cc
   stripe_slam/stripe_smoother.cc

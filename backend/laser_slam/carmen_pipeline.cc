@@ -1,40 +1,17 @@
 #include "backend/laser_slam/carmen_pipeline.h"
 
-#include "backend/laser_slam/laser_pose_graph.h"
-#include "backend/laser_slam/loop_closure.h"
-#include "backend/scan_matching/scan_matcher.h"
-#include "frontend/util/progress.h"
+#include "backend/laser_slam/scan_slam.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <list>
-#include <map>
-#include <memory>
 #include <numeric>
-#include <sys/resource.h>
 
 namespace stripeslam {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-struct PreparedScan {
-  int64_t timestamp_ns = 0;
-  SE2d odometry;
-  Eigen::Vector2d sensor_in_base = Eigen::Vector2d::Zero();
-  WeightedPoints2D match_points;  // in base, voxel filtered
-  std::vector<Eigen::Vector2f> hits_in_base;
-  std::vector<Eigen::Vector2f> free_ends_in_base;
-};
-
-PreparedScan PrepareScan(const CarmenLaserScan& scan,
-                         const LaserSlamOptions& options) {
-  PreparedScan out;
+SlamScan PrepareScan(const CarmenLaserScan& scan,
+                     const LaserSlamOptions& options) {
+  SlamScan out;
   out.timestamp_ns = scan.timestamp_ns;
   out.odometry = scan.odometry_pose;
   out.sensor_in_base = scan.robot_from_laser.translation();
@@ -62,431 +39,31 @@ PreparedScan PrepareScan(const CarmenLaserScan& scan,
   return out;
 }
 
-Eigen::Matrix3d OdometryInformation(const SE2d& motion,
-                                    const LaserSlamOptions& o) {
-  const double distance = std::hypot(motion.x, motion.y);
-  const double sigma_xy =
-      o.odometry_sigma_meters + o.odometry_sigma_per_meter * distance;
-  const double sigma_theta =
-      o.odometry_sigma_radians +
-      o.odometry_sigma_radians_per_radian * std::abs(motion.theta);
-  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
-  information(0, 0) = information(1, 1) = 1.0 / (sigma_xy * sigma_xy);
-  information(2, 2) = 1.0 / (sigma_theta * sigma_theta);
-  return information;
-}
-
-// Blends two pose estimates: a at fraction 0, b at 1.
-SE2d Blend(const SE2d& a, const SE2d& b, double fraction) {
-  return SE2d(
-      a.x + fraction * (b.x - a.x),
-      a.y + fraction * (b.y - a.y),
-      NormalizeAngle(a.theta + fraction * NormalizeAngle(b.theta - a.theta)));
-}
-
-class Pipeline {
- public:
-  Pipeline(const CarmenLog& log, const LaserSlamOptions& options)
-      : log_(log), options_(options) {}
-
-  SmoothingResult Run();
-
- private:
-  // Points of keyframes [first, last] in the frame `frame_from_world`,
-  // limited to `radius` around that frame's origin (0: no limit).
-  WeightedPoints2D GatherPoints(int first,
-                                int last,
-                                const SE2d& frame_from_world,
-                                double radius) const {
-    WeightedPoints2D points;
-    for (int k = std::max(first, 0);
-         k <= std::min(last, static_cast<int>(keyframes_.size()) - 1);
-         ++k) {
-      const SE2d frame_from_base = frame_from_world * poses_[k];
-      for (const WeightedPoint2D& p : scans_[keyframes_[k]].match_points) {
-        const Eigen::Vector2d q = frame_from_base * p.point;
-        if (radius > 0 && q.norm() > radius) continue;
-        points.push_back({q, p.weight});
-      }
-    }
-    return points;
-  }
-
-  // The submap centred on keyframe `anchor`, in the anchor's frame.
-  const LikelihoodGrid& Submap(int anchor) {
-    for (auto it = submaps_.begin(); it != submaps_.end(); ++it) {
-      if (it->first == anchor) {
-        submaps_.splice(submaps_.begin(), submaps_, it);
-        return *submaps_.front().second;
-      }
-    }
-    const WeightedPoints2D points =
-        GatherPoints(anchor - options_.submap_half_keyframes,
-                     anchor + options_.submap_half_keyframes,
-                     poses_[anchor].inverse(),
-                     options_.max_usable_range_meters / 2);
-    submaps_.emplace_front(
-        anchor, std::make_unique<LikelihoodGrid>(points, options_.grid));
-    if (submaps_.size() > 24) submaps_.pop_back();
-    return *submaps_.front().second;
-  }
-
-  void SelectKeyframes();
-  void FrontEnd(nlohmann::json* report);
-  void TryLoopClosure(int k);
-  void Optimize(bool final_pass, nlohmann::json* report);
-  std::vector<StampedPose> ScanPoses() const;
-
-  const CarmenLog& log_;
-  const LaserSlamOptions& options_;
-  std::vector<PreparedScan> scans_;  // in time order
-  std::vector<int> keyframes_;       // scan index of each keyframe
-  std::vector<double> travel_;       // odometry path length at keyframes
-  std::vector<SE2d> poses_;          // keyframe world_from_base
-  std::vector<PoseGraphEdge> edges_;
-  std::vector<std::string> edge_kinds_;
-  std::vector<bool> active_;
-  int loop_closures_since_solve_ = 0;
-  int loop_attempts_ = 0;
-  int loop_rejected_by_verification_ = 0;
-  int solves_ = 0;
-  int sequential_failures_ = 0;
-  std::list<std::pair<int, std::unique_ptr<LikelihoodGrid>>> submaps_;
-};
-
-void Pipeline::SelectKeyframes() {
-  double travel = 0.0;
-  for (int i = 0; i < static_cast<int>(scans_.size()); ++i) {
-    if (keyframes_.empty()) {
-      keyframes_.push_back(i);
-      travel_.push_back(0.0);
-      continue;
-    }
-    const SE2d motion =
-        scans_[keyframes_.back()].odometry.between(scans_[i].odometry);
-    if (std::hypot(motion.x, motion.y) >= options_.keyframe_distance_meters ||
-        std::abs(motion.theta) >= options_.keyframe_rotation_radians) {
-      travel += std::hypot(motion.x, motion.y);
-      keyframes_.push_back(i);
-      travel_.push_back(travel);
-    }
-  }
-}
-
-void Pipeline::FrontEnd(nlohmann::json* report) {
-  poses_.assign(keyframes_.size(), SE2d());
-  poses_[0] = scans_[keyframes_[0]].odometry;
-  Progress progress("laser slam: keyframes", keyframes_.size(), options_.quiet);
-  for (int k = 1; k < static_cast<int>(keyframes_.size()); ++k) {
-    const SE2d motion = scans_[keyframes_[k - 1]].odometry.between(
-        scans_[keyframes_[k]].odometry);
-    const SE2d predicted = poses_[k - 1] * motion;
-    PoseGraphEdge odometry;
-    odometry.from = k - 1;
-    odometry.to = k;
-    odometry.measurement = motion;
-    odometry.information = OdometryInformation(motion, options_);
-    edges_.push_back(odometry);
-    edge_kinds_.push_back("odometry");
-    active_.push_back(true);
-
-    const SE2d world_from_previous = poses_[k - 1];
-    const WeightedPoints2D local_points =
-        GatherPoints(k - options_.local_map_keyframes,
-                     k - 1,
-                     world_from_previous.inverse(),
-                     0.0);
-    const LikelihoodGrid local_map(local_points, options_.grid);
-    const ScanMatchResult match = MatchScan(local_map,
-                                            scans_[keyframes_[k]].match_points,
-                                            motion,
-                                            options_.sequential);
-    if (match.success) {
-      poses_[k] = world_from_previous * match.map_from_scan;
-      PoseGraphEdge edge;
-      edge.from = k - 1;
-      edge.to = k;
-      edge.measurement = match.map_from_scan;
-      edge.information = match.information;
-      edges_.push_back(edge);
-      edge_kinds_.push_back("scan_match");
-      active_.push_back(true);
-    } else {
-      poses_[k] = predicted;
-      ++sequential_failures_;
-    }
-    if (options_.loop_closure &&
-        k % options_.loop_closure_every_n_keyframes == 0) {
-      TryLoopClosure(k);
-    }
-    if (loop_closures_since_solve_ >= options_.optimize_every_n_loop_closures) {
-      Optimize(false, report);
-      loop_closures_since_solve_ = 0;
-    }
-    progress.Update(static_cast<size_t>(k + 1));
-  }
-  progress.Finish();
-}
-
-void Pipeline::TryLoopClosure(int k) {
-  // Candidate anchors: old enough, near the current estimate within a
-  // radius that grows with the travel since them.
-  std::vector<std::pair<double, int>> candidates;
-  for (int j = 0; j + options_.loop_min_keyframe_gap <= k;
-       j += options_.submap_stride) {
-    const double travel_gap = travel_[k] - travel_[j];
-    if (travel_gap < options_.loop_min_travel_gap_meters) continue;
-    const double radius =
-        std::min(options_.loop_max_search_radius_meters,
-                 options_.loop_search_radius_meters +
-                     options_.loop_drift_per_meter * travel_gap);
-    const double distance =
-        (poses_[j].translation() - poses_[k].translation()).norm();
-    if (distance <= radius) candidates.emplace_back(distance, j);
-  }
-  std::sort(candidates.begin(), candidates.end());
-  if (static_cast<int>(candidates.size()) > options_.loop_max_candidates) {
-    candidates.resize(static_cast<size_t>(options_.loop_max_candidates));
-  }
-  std::vector<WeightedPoints2D> neighbours;
-  std::vector<SE2d> scan_from_neighbour;
-  for (int n = 1; n <= options_.loop_consistency_keyframes && k - n >= 0; ++n) {
-    neighbours.push_back(scans_[keyframes_[k - n]].match_points);
-    scan_from_neighbour.push_back(poses_[k].between(poses_[k - n]));
-  }
-  for (const auto& [distance, j] : candidates) {
-    ++loop_attempts_;
-    const double travel_gap = travel_[k] - travel_[j];
-    const double radius =
-        std::min(options_.loop_max_search_radius_meters,
-                 options_.loop_search_radius_meters +
-                     options_.loop_drift_per_meter * travel_gap);
-    const LikelihoodGrid& submap = Submap(j);
-    const LoopClosureCheck check =
-        VerifyLoopClosure(submap,
-                          scans_[keyframes_[k]].match_points,
-                          poses_[j].between(poses_[k]),
-                          radius,
-                          neighbours,
-                          scan_from_neighbour,
-                          options_);
-    if (!check.accepted) {
-      ++loop_rejected_by_verification_;
-      continue;
-    }
-    PoseGraphEdge edge;
-    edge.from = j;
-    edge.to = k;
-    edge.measurement = check.submap_from_scan;
-    edge.information = check.information;
-    edge.loop_closure = true;
-    edges_.push_back(edge);
-    edge_kinds_.push_back("loop_closure");
-    active_.push_back(true);
-    ++loop_closures_since_solve_;
-    break;  // one closure per keyframe is enough
-  }
-}
-
-void Pipeline::Optimize(bool final_pass, nlohmann::json* report) {
-  ++solves_;
-  const int max_iterations = final_pass ? options_.max_iterations : 20;
-  LaserGraphSolve solve = SolveLaserPoseGraph(edges_,
-                                              active_,
-                                              options_.loop_loss_scale,
-                                              max_iterations,
-                                              options_.num_threads,
-                                              &poses_);
-  if (!final_pass) return;
-  (*report)["initial_cost"] = solve.initial_cost;
-  // Rejection pass: drop loop closures the solution disagrees with, resolve.
-  int rejected = 0;
-  for (size_t e = 0; e < edges_.size(); ++e) {
-    if (edges_[e].loop_closure && active_[e] &&
-        EdgeChi2(edges_[e], poses_) > options_.rejection_chi2) {
-      active_[e] = false;
-      edge_kinds_[e] = "rejected_loop_closure";
-      ++rejected;
-    }
-  }
-  if (rejected > 0) {
-    const double initial_cost = solve.initial_cost;
-    const int iterations = solve.iterations;
-    solve = SolveLaserPoseGraph(edges_,
-                                active_,
-                                0.0,
-                                options_.max_iterations,
-                                options_.num_threads,
-                                &poses_);
-    solve.initial_cost = initial_cost;
-    solve.iterations += iterations;
-  } else {
-    // Final solve without the robust loss: every survivor is an inlier.
-    const double initial_cost = solve.initial_cost;
-    const int iterations = solve.iterations;
-    solve = SolveLaserPoseGraph(edges_,
-                                active_,
-                                0.0,
-                                options_.max_iterations,
-                                options_.num_threads,
-                                &poses_);
-    solve.initial_cost = initial_cost;
-    solve.iterations += iterations;
-  }
-  (*report)["final_cost"] = solve.final_cost;
-  (*report)["solver_iterations"] = solve.iterations;
-  (*report)["termination"] = solve.termination;
-}
-
-std::vector<StampedPose> Pipeline::ScanPoses() const {
-  std::vector<StampedPose> trajectory(scans_.size());
-  const int num_keyframes = static_cast<int>(keyframes_.size());
-  int a = 0;  // last keyframe at or before scan i
-  const LikelihoodGrid* grid = nullptr;
-  std::unique_ptr<LikelihoodGrid> local;
-  int grid_for = -1;
-  for (int i = 0; i < static_cast<int>(scans_.size()); ++i) {
-    while (a + 1 < num_keyframes && keyframes_[a + 1] <= i) ++a;
-    trajectory[i].timestamp_ns = scans_[i].timestamp_ns;
-    if (keyframes_[a] == i) {
-      trajectory[i].world_from_base = poses_[a];
-      continue;
-    }
-    const SE2d from_a =
-        poses_[a] * scans_[keyframes_[a]].odometry.between(scans_[i].odometry);
-    SE2d pose = from_a;
-    if (a + 1 < num_keyframes) {
-      const int b = a + 1;
-      const SE2d from_b = poses_[b] * scans_[keyframes_[b]].odometry.between(
-                                          scans_[i].odometry);
-      const double ta = static_cast<double>(scans_[keyframes_[a]].timestamp_ns);
-      const double tb = static_cast<double>(scans_[keyframes_[b]].timestamp_ns);
-      const double fraction =
-          tb > ta
-              ? std::clamp((scans_[i].timestamp_ns - ta) / (tb - ta), 0.0, 1.0)
-              : 0.0;
-      pose = Blend(from_a, from_b, fraction);
-    }
-    if (options_.refine_all_scans && !scans_[i].match_points.empty()) {
-      if (grid_for != a) {
-        const int half = std::max(2, options_.submap_half_keyframes / 2);
-        local = std::make_unique<LikelihoodGrid>(
-            GatherPoints(a - half,
-                         a + 1 + half,
-                         poses_[a].inverse(),
-                         options_.max_usable_range_meters / 2),
-            options_.grid);
-        grid = local.get();
-        grid_for = a;
-      }
-      const SE2d a_from_scan = poses_[a].between(pose);
-      const ScanRefinement refined = RefineScanMatch(*grid,
-                                                     scans_[i].match_points,
-                                                     a_from_scan,
-                                                     options_.sequential.ceres);
-      const SE2d correction = a_from_scan.between(refined.map_from_scan);
-      if (refined.score >= options_.sequential.min_score &&
-          std::hypot(correction.x, correction.y) < 0.1 &&
-          std::abs(correction.theta) < DegreesToRadians(3.0)) {
-        pose = poses_[a] * refined.map_from_scan;
-      }
-    }
-    trajectory[i].world_from_base = pose;
-  }
-  return trajectory;
-}
-
-SmoothingResult Pipeline::Run() {
-  nlohmann::json report;
-  nlohmann::json timings;
-  SmoothingResult result;
-  result.input = log_.path;
-
-  auto start = Clock::now();
-  std::vector<size_t> order(log_.scans.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [this](size_t a, size_t b) {
-    return log_.scans[a].timestamp_ns < log_.scans[b].timestamp_ns;
-  });
-  scans_.reserve(order.size());
-  for (size_t index : order) {
-    scans_.push_back(PrepareScan(log_.scans[index], options_));
-  }
-  timings["prepare_seconds"] = SecondsSince(start);
-
-  report["input"] = log_.path;
-  report["input_kind"] = "carmen_log";
-  report["frames"] = scans_.size();
-  report["bad_frames"] = 0;
-  report["scans"] = scans_.size();
-  report["odometry_messages"] = log_.odometry.size();
-  report["skipped_lines"] = log_.skipped_lines;
-  if (scans_.empty()) {
-    report["keyframes"] = 0;
-    result.report = report;
-    return result;
-  }
-
-  start = Clock::now();
-  SelectKeyframes();
-  FrontEnd(&report);
-  timings["front_end_seconds"] = SecondsSince(start);
-
-  start = Clock::now();
-  Optimize(true, &report);
-  timings["optimization_seconds"] = SecondsSince(start);
-
-  start = Clock::now();
-  result.trajectory = ScanPoses();
-  timings["trajectory_seconds"] = SecondsSince(start);
-
-  result.initial_trajectory.resize(scans_.size());
-  result.scans.resize(scans_.size());
-  for (size_t i = 0; i < scans_.size(); ++i) {
-    result.initial_trajectory[i].timestamp_ns = scans_[i].timestamp_ns;
-    result.initial_trajectory[i].world_from_base = scans_[i].odometry;
-    MapScan& map_scan = result.scans[i];
-    map_scan.timestamp_ns = scans_[i].timestamp_ns;
-    map_scan.world_from_base = result.trajectory[i].world_from_base;
-    map_scan.sensor_in_base = scans_[i].sensor_in_base;
-    map_scan.hits_in_base = scans_[i].hits_in_base;
-    map_scan.free_ends_in_base = scans_[i].free_ends_in_base;
-  }
-
-  for (size_t k = 0; k < poses_.size(); ++k) {
-    result.graph.vertices[static_cast<int>(k)] = poses_[k];
-  }
-  result.graph.fixed.insert(0);
-  std::map<std::string, int> counts = {{"odometry", 0},
-                                       {"scan_match", 0},
-                                       {"loop_closure", 0},
-                                       {"rejected_loop_closure", 0}};
-  for (size_t e = 0; e < edges_.size(); ++e) {
-    ++counts[edge_kinds_[e]];
-    if (active_[e]) result.graph.edges.push_back(edges_[e]);
-  }
-  report["keyframes"] = keyframes_.size();
-  report["constraints"] = counts;
-  report["loop_closure_attempts"] = loop_attempts_;
-  report["loop_closures_failed_verification"] = loop_rejected_by_verification_;
-  report["sequential_match_failures"] = sequential_failures_;
-  report["pose_graph_solves"] = solves_;
-  report["pose_graph_solver"] =
-      "laser_slam internal (Cauchy on loop closures, chi2 rejection)";
-  report["timings"] = timings;
-  struct rusage usage;
-  getrusage(RUSAGE_SELF, &usage);
-  report["peak_memory_megabytes"] = usage.ru_maxrss / 1024.0;
-  result.report = report;
-  return result;
-}
-
 }  // namespace
 
 SmoothingResult SmoothCarmenLog(const CarmenLog& log,
                                 const LaserSlamOptions& options) {
-  Pipeline pipeline(log, options);
-  return pipeline.Run();
+  std::vector<size_t> order(log.scans.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&log](size_t a, size_t b) {
+    return log.scans[a].timestamp_ns < log.scans[b].timestamp_ns;
+  });
+  std::vector<SlamScan> scans;
+  scans.reserve(order.size());
+  for (size_t index : order) {
+    scans.push_back(PrepareScan(log.scans[index], options));
+  }
+  const size_t num_scans = scans.size();
+  SmoothingResult result = SmoothScans(std::move(scans), options);
+  result.input = log.path;
+  nlohmann::json& report = result.report;
+  report["input"] = log.path;
+  report["input_kind"] = "carmen_log";
+  report["frames"] = num_scans;
+  report["bad_frames"] = 0;
+  report["odometry_messages"] = log.odometry.size();
+  report["skipped_lines"] = log.skipped_lines;
+  return result;
 }
 
 }  // namespace stripeslam

@@ -30,6 +30,9 @@ struct LaserSlamOptions {
   int local_map_keyframes = 25;
   LikelihoodGridOptions grid;
   ScanMatcherOptions sequential;
+  // Sequential matching on/off: off keeps odometry between keyframes
+  // (stripe submaps overlap too little for an unbiased match).
+  bool sequential_matching = true;
 
   // Odometry edges (always added, weak): sigma = base + rate * motion.
   double odometry_sigma_meters = 0.05;
@@ -59,6 +62,9 @@ struct LaserSlamOptions {
   // keyframes, placed by the closure and their odometry, must match the same
   // submap within these tolerances.
   int loop_consistency_keyframes = 2;
+  // The loop-closure query: the keyframe and this many before it, gathered
+  // in its frame (a stripe submap alone is a thin slice of wall).
+  int loop_query_keyframes = 0;
   double loop_consistency_meters = 0.1;
   double loop_consistency_radians = DegreesToRadians(3.0);
   // Information of a loop closure = matcher information * this.

@@ -19,6 +19,9 @@ LoopClosureCheck VerifyLoopClosure(
   wide.correlative.linear_window_meters = search_radius_meters;
   wide.correlative.angular_window_radians = options.loop_angular_window_radians;
   wide.correlative.min_score = options.loop_min_score;
+  // The window is the drift's uncertainty: no preference inside it.
+  wide.correlative.translation_penalty_per_m2 = 0;
+  wide.correlative.rotation_penalty_per_rad2 = 0;
   wide.min_score = options.loop_min_score;
   const ScanMatchResult match =
       MatchScan(submap, scan, initial_submap_from_scan, wide);

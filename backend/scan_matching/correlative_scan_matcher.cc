@@ -151,9 +151,20 @@ CorrelativeMatch CorrelativeMatchScan(const LikelihoodGrid& grid,
       continue;
     }
     if (frame.level == 0) {
-      best_score = c.score;
-      best_candidate = c;
-      found = true;
+      // The bounds above hold for the penalised score too (penalty <= 1);
+      // a leaf the penalty sinks does not prune its siblings.
+      const double dx = c.dx * resolution, dy = c.dy * resolution;
+      const double dtheta =
+          scans[c.angle_index].theta - initial_map_from_scan.theta;
+      const double score =
+          c.score *
+          std::exp(-(options.translation_penalty_per_m2 * (dx * dx + dy * dy) +
+                     options.rotation_penalty_per_rad2 * dtheta * dtheta));
+      if (score > best_score) {
+        best_score = score;
+        best_candidate = c;
+        found = true;
+      }
       continue;
     }
     const int level = frame.level - 1;

@@ -19,6 +19,11 @@ struct CorrelativeSearchOptions {
   // Depth of the branch-and-bound pyramid; 0 picks the depth that covers
   // the linear window with a handful of top-level candidates.
   int branch_and_bound_depth = 0;
+  // A pose's score is multiplied by exp(-(kt |t - t0|^2 + kr (θ - θ0)^2)):
+  // along a featureless wall many poses score alike, and the one nearest
+  // the prediction should win, not a corner of the window (0: off).
+  double translation_penalty_per_m2 = 0.0;
+  double rotation_penalty_per_rad2 = 0.0;
 };
 
 struct CorrelativeMatch {

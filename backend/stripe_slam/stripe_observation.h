@@ -49,8 +49,36 @@ bool ObservationPointInBase(const StripeGeometry& geometry,
                            point_in_base);
 }
 
-// The observation's point in `world`: world_from_anchor * anchor_from_frame
-// * point, with the odometry scale applied to the in-submap offset.
+// Size of the odometry block: [speed scale s, heading drift k (rad per
+// metre), yaw-rate gain correction g, lateral drift l (metres of sideways
+// slip per metre walked)].
+constexpr int kOdometrySize = 4;
+
+// A frame's pose in its submap under the odometry block: the short-term
+// motion model's offset scaled by s, plus the sideways slip l over the
+// (signed) distance walked from the anchor.
+template <typename T>
+SE2<T> CorrectedAnchorFromFrame(const SE2d& nominal, const T* odometry) {
+  const T x = T(nominal.x) * odometry[0];
+  return SE2<T>(
+      x, T(nominal.y) * odometry[0] + odometry[3] * x, T(nominal.theta));
+}
+
+// A point in the observation's base into `world`: world_from_anchor *
+// anchor_from_frame * xy.
+template <typename T>
+Eigen::Matrix<T, 2, 1> BaseToWorld(const StripeObservation& obs,
+                                   const T* world_from_anchor,
+                                   const T* odometry,
+                                   const Eigen::Matrix<T, 2, 1>& xy_in_base) {
+  const SE2<T> anchor_from_frame =
+      CorrectedAnchorFromFrame(obs.anchor_from_frame, odometry);
+  const SE2<T> anchor(
+      world_from_anchor[0], world_from_anchor[1], world_from_anchor[2]);
+  return anchor * (anchor_from_frame * xy_in_base);
+}
+
+// The observation's point in `world` under the calibration.
 template <typename T>
 bool ObservationPointInWorld(const StripeGeometry& geometry,
                              const StripeObservation& obs,
@@ -65,13 +93,11 @@ bool ObservationPointInWorld(const StripeGeometry& geometry,
           geometry, obs, laser_delta, mount, ground_bias, &point_in_base)) {
     return false;
   }
-  const SE2<T> anchor_from_frame(T(obs.anchor_from_frame.x) * odometry[0],
-                                 T(obs.anchor_from_frame.y) * odometry[0],
-                                 T(obs.anchor_from_frame.theta));
-  const SE2<T> anchor(
-      world_from_anchor[0], world_from_anchor[1], world_from_anchor[2]);
-  const Eigen::Matrix<T, 2, 1> xy = point_in_base.template head<2>();
-  *point_in_world = anchor * (anchor_from_frame * xy);
+  *point_in_world =
+      BaseToWorld(obs,
+                  world_from_anchor,
+                  odometry,
+                  Eigen::Matrix<T, 2, 1>(point_in_base.template head<2>()));
   return true;
 }
 

@@ -15,18 +15,57 @@ namespace stripeslam {
 //   ground    [height, pitch, roll]        reported minus true
 //   odometry  [scale, heading_drift_rad_per_m, yaw_gain_correction]
 
-// Point-to-line between two stripe points of different submaps:
-//   r = n . (p_a(pose_a, calib) - p_b(pose_b, calib)) / sigma
+// Point-to-line between two stripe points:
+//   r = n . (p_a(pose_a, calib) - p_b(pose_b, calib)) / (sigma * rho)
 // with n the unit normal of the local wall line around p_b (fixed within
-// one EM round). Both ends are re-projected from their raw rays.
+// one EM round) and rho = |p_a| / |p_a at the association| in base. A
+// point's error grows with its range (sigma_Z ~ Z^2 / (f b)), so rho keeps
+// the residual scale-free: shrinking the whole run (plane offset, body
+// height and odometry scale together) must not lower the cost, or the
+// many point residuals would collapse the scale against its priors.
+template <typename T>
+bool PointToLineValue(const StripeGeometry& geometry,
+                      const StripeObservation& a,
+                      const StripeObservation& b,
+                      const T* pose_a,
+                      const T* pose_b,
+                      const T* laser,
+                      const T* mount,
+                      const T* ground,
+                      const T* odometry,
+                      const Eigen::Vector2d& normal,
+                      double sigma,
+                      double range_at_association,
+                      T* residual) {
+  Eigen::Matrix<T, 3, 1> a_in_base, b_in_base;
+  if (!ObservationPointInBase(geometry, a, laser, mount, ground, &a_in_base) ||
+      !ObservationPointInBase(geometry, b, laser, mount, ground, &b_in_base)) {
+    return false;
+  }
+  const Eigen::Matrix<T, 2, 1> xy_a = a_in_base.template head<2>();
+  const Eigen::Matrix<T, 2, 1> xy_b = b_in_base.template head<2>();
+  const Eigen::Matrix<T, 2, 1> pa = BaseToWorld(a, pose_a, odometry, xy_a);
+  const Eigen::Matrix<T, 2, 1> pb = BaseToWorld(b, pose_b, odometry, xy_b);
+  const T rho = xy_a.norm() / T(range_at_association);
+  residual[0] = normal.cast<T>().dot(pa - pb) / (T(sigma) * rho);
+  return true;
+}
+
+// Between points of different submaps (two pose blocks).
 class PointToLineResidual {
  public:
   PointToLineResidual(const StripeGeometry* geometry,
                       const StripeObservation* a,
                       const StripeObservation* b,
                       const Eigen::Vector2d& normal,
-                      double sigma)
-      : geometry_(geometry), a_(a), b_(b), normal_(normal), sigma_(sigma) {}
+                      double sigma,
+                      double range_at_association)
+      : geometry_(geometry),
+        a_(a),
+        b_(b),
+        normal_(normal),
+        sigma_(sigma),
+        range_(range_at_association) {}
 
   template <typename T>
   bool operator()(const T* pose_a,
@@ -36,22 +75,27 @@ class PointToLineResidual {
                   const T* ground,
                   const T* odometry,
                   T* residual) const {
-    Eigen::Matrix<T, 2, 1> pa, pb;
-    if (!ObservationPointInWorld(
-            *geometry_, *a_, pose_a, laser, mount, ground, odometry, &pa) ||
-        !ObservationPointInWorld(
-            *geometry_, *b_, pose_b, laser, mount, ground, odometry, &pb)) {
-      return false;
-    }
-    residual[0] = normal_.cast<T>().dot(pa - pb) / T(sigma_);
-    return true;
+    return PointToLineValue(*geometry_,
+                            *a_,
+                            *b_,
+                            pose_a,
+                            pose_b,
+                            laser,
+                            mount,
+                            ground,
+                            odometry,
+                            normal_,
+                            sigma_,
+                            range_,
+                            residual);
   }
 
   static ceres::CostFunction* Create(const StripeGeometry* geometry,
                                      const StripeObservation* a,
                                      const StripeObservation* b,
                                      const Eigen::Vector2d& normal,
-                                     double sigma) {
+                                     double sigma,
+                                     double range_at_association) {
     return new ceres::AutoDiffCostFunction<PointToLineResidual,
                                            1 /* r */,
                                            3 /* pose a */,
@@ -59,8 +103,9 @@ class PointToLineResidual {
                                            3 /* laser */,
                                            6 /* mount */,
                                            3 /* ground */,
-                                           3 /* odometry */>(
-        new PointToLineResidual(geometry, a, b, normal, sigma));
+                                           kOdometrySize /* odometry */>(
+        new PointToLineResidual(
+            geometry, a, b, normal, sigma, range_at_association));
   }
 
  private:
@@ -68,20 +113,26 @@ class PointToLineResidual {
   const StripeObservation* a_;
   const StripeObservation* b_;
   Eigen::Vector2d normal_;
-  double sigma_;
+  double sigma_, range_;
 };
 
-// The same between two frames of one submap (one pose block): these pairs
-// see one wall from different pan angles, which constrains the
-// calibration independently of the trajectory.
+// Between two frames of one submap (one pose block; Ceres forbids passing
+// a block twice): these pairs see one wall from different pan angles,
+// which constrains the calibration independently of the trajectory.
 class SameSubmapPointToLineResidual {
  public:
   SameSubmapPointToLineResidual(const StripeGeometry* geometry,
                                 const StripeObservation* a,
                                 const StripeObservation* b,
                                 const Eigen::Vector2d& normal,
-                                double sigma)
-      : geometry_(geometry), a_(a), b_(b), normal_(normal), sigma_(sigma) {}
+                                double sigma,
+                                double range_at_association)
+      : geometry_(geometry),
+        a_(a),
+        b_(b),
+        normal_(normal),
+        sigma_(sigma),
+        range_(range_at_association) {}
 
   template <typename T>
   bool operator()(const T* pose,
@@ -90,30 +141,36 @@ class SameSubmapPointToLineResidual {
                   const T* ground,
                   const T* odometry,
                   T* residual) const {
-    Eigen::Matrix<T, 2, 1> pa, pb;
-    if (!ObservationPointInWorld(
-            *geometry_, *a_, pose, laser, mount, ground, odometry, &pa) ||
-        !ObservationPointInWorld(
-            *geometry_, *b_, pose, laser, mount, ground, odometry, &pb)) {
-      return false;
-    }
-    residual[0] = normal_.cast<T>().dot(pa - pb) / T(sigma_);
-    return true;
+    return PointToLineValue(*geometry_,
+                            *a_,
+                            *b_,
+                            pose,
+                            pose,
+                            laser,
+                            mount,
+                            ground,
+                            odometry,
+                            normal_,
+                            sigma_,
+                            range_,
+                            residual);
   }
 
   static ceres::CostFunction* Create(const StripeGeometry* geometry,
                                      const StripeObservation* a,
                                      const StripeObservation* b,
                                      const Eigen::Vector2d& normal,
-                                     double sigma) {
+                                     double sigma,
+                                     double range_at_association) {
     return new ceres::AutoDiffCostFunction<SameSubmapPointToLineResidual,
                                            1,
                                            3 /* pose */,
                                            3 /* laser */,
                                            6 /* mount */,
                                            3 /* ground */,
-                                           3 /* odometry */>(
-        new SameSubmapPointToLineResidual(geometry, a, b, normal, sigma));
+                                           kOdometrySize /* odometry */>(
+        new SameSubmapPointToLineResidual(
+            geometry, a, b, normal, sigma, range_at_association));
   }
 
  private:
@@ -121,17 +178,22 @@ class SameSubmapPointToLineResidual {
   const StripeObservation* a_;
   const StripeObservation* b_;
   Eigen::Vector2d normal_;
-  double sigma_;
+  double sigma_, range_;
 };
 
-// A floor hit lies on the floor: r = z_in_base(calib) / sigma. The metric
-// anchor of the run: it pins the plane's offset independently of odometry.
+// A floor hit lies on the floor: r = z_in_base(calib) / (sigma rho), rho
+// as for the point-to-line residual. It pins the plane relative to the
+// camera's height above the floor, independently of odometry.
 class FloorHitResidual {
  public:
   FloorHitResidual(const StripeGeometry* geometry,
                    const StripeObservation* obs,
-                   double sigma)
-      : geometry_(geometry), obs_(obs), sigma_(sigma) {}
+                   double sigma,
+                   double range_at_association)
+      : geometry_(geometry),
+        obs_(obs),
+        sigma_(sigma),
+        range_(range_at_association) {}
 
   template <typename T>
   bool operator()(const T* laser,
@@ -142,31 +204,33 @@ class FloorHitResidual {
     if (!ObservationPointInBase(*geometry_, *obs_, laser, mount, ground, &p)) {
       return false;
     }
-    residual[0] = p.z() / T(sigma_);
+    const T rho = p.template head<2>().norm() / T(range_);
+    residual[0] = p.z() / (T(sigma_) * rho);
     return true;
   }
 
   static ceres::CostFunction* Create(const StripeGeometry* geometry,
                                      const StripeObservation* obs,
-                                     double sigma) {
+                                     double sigma,
+                                     double range_at_association) {
     return new ceres::AutoDiffCostFunction<FloorHitResidual,
                                            1,
                                            3 /* laser */,
                                            6 /* mount */,
                                            3 /* ground */>(
-        new FloorHitResidual(geometry, obs, sigma));
+        new FloorHitResidual(geometry, obs, sigma, range_at_association));
   }
 
  private:
   const StripeGeometry* geometry_;
   const StripeObservation* obs_;
-  double sigma_;
+  double sigma_, range_;
 };
 
 // Odometry between consecutive submap anchors, with the run's odometry
-// scale s, heading drift k (rad per metre travelled) and yaw-rate gain
-// correction g as variables:
-//   e = [R_aᵀ(t_b - t_a) - s t_ab ;  wrap(θ_b - θ_a - (1 + g) θ_ab - k·dist)]
+// block (s, k, g, l; stripe_observation.h) as variables:
+//   e = [R_aᵀ(t_b - t_a) - s t_ab - [0, l s dist] ;
+//        wrap(θ_b - θ_a - (1 + g) θ_ab - k dist)]
 //   r = S e,  SᵀS = Ω (upper Cholesky factor of the information)
 class OdometryResidual {
  public:
@@ -188,7 +252,8 @@ class OdometryResidual {
         a.rotation().transpose() * (b.translation() - a.translation());
     Eigen::Matrix<T, 3, 1> e;
     e(0) = dt(0) - odometry[0] * T(a_from_b_.x);
-    e(1) = dt(1) - odometry[0] * T(a_from_b_.y);
+    e(1) = dt(1) - odometry[0] * T(a_from_b_.y) -
+           odometry[3] * odometry[0] * T(distance_m_);
     e(2) = NormalizeAngle(pose_b[2] - pose_a[2] -
                           (T(1) + odometry[2]) * T(a_from_b_.theta) -
                           odometry[1] * T(distance_m_));
@@ -204,7 +269,7 @@ class OdometryResidual {
                                            3,
                                            3 /* pose a */,
                                            3 /* pose b */,
-                                           3 /* odometry */>(
+                                           kOdometrySize /* odometry */>(
         new OdometryResidual(a_from_b, distance_m, sqrt_information));
   }
 

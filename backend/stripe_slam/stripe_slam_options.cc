@@ -56,10 +56,7 @@ const std::map<std::string, Field>& Fields() {
       {"robust_scale", MakeField(&O::robust_scale)},
       {"max_points_per_submap", MakeField(&O::max_points_per_submap)},
       {"loop_closure", MakeField(&O::loop_closure)},
-      {"loop_search_radius_m", MakeField(&O::loop_search_radius_m)},
-      {"loop_search_angle_rad", MakeField(&O::loop_search_angle_rad)},
-      {"loop_min_score", MakeField(&O::loop_min_score)},
-      {"loop_min_separation_s", MakeField(&O::loop_min_separation_s)},
+      {"submap_voxel_m", MakeField(&O::submap_voxel_m)},
       {"prior_plane_tilt_rad", MakeField(&O::prior_plane_tilt_rad)},
       {"prior_plane_offset_m", MakeField(&O::prior_plane_offset_m)},
       {"prior_mount_rotation_rad", MakeField(&O::prior_mount_rotation_rad)},
@@ -71,12 +68,49 @@ const std::map<std::string, Field>& Fields() {
       {"prior_heading_drift_rad_per_m",
        MakeField(&O::prior_heading_drift_rad_per_m)},
       {"prior_yaw_gain", MakeField(&O::prior_yaw_gain)},
+      {"prior_lateral_drift_m_per_m",
+       MakeField(&O::prior_lateral_drift_m_per_m)},
       {"max_solver_iterations", MakeField(&O::max_solver_iterations)},
   };
   return fields;
 }
 
 }  // namespace
+
+LaserSlamOptions SubmapSlamDefaults() {
+  LaserSlamOptions o;
+  o.max_usable_range_meters = 1.5;
+  o.voxel_filter_meters = 0.01;
+  o.local_map_keyframes = 6;
+  o.grid.resolution_meters = 0.01;
+  o.grid.sigma_meters = 0.02;
+  o.grid.padding_meters = 0.5;
+  o.sequential.correlative.linear_window_meters = 0.15;
+  o.sequential.correlative.angular_window_radians = DegreesToRadians(10.0);
+  o.sequential.correlative.max_angular_step_radians = DegreesToRadians(0.5);
+  o.sequential.correlative.translation_penalty_per_m2 = 4.0;
+  o.sequential.correlative.rotation_penalty_per_rad2 = 1.3;
+  // A submap sees ~1 m of wall and the next one adds ~0.25 m: a
+  // likelihood-field match pulls it back onto the mapped part (partial
+  // overlap bias), so sequential edges stay odometry; loop closures
+  // revisit whole submaps and are matched.
+  o.sequential_matching = false;
+  o.loop_closure_every_n_keyframes = 1;
+  o.submap_stride = 2;
+  o.submap_half_keyframes = 3;
+  o.loop_min_keyframe_gap = 10;
+  o.loop_min_travel_gap_meters = 2.0;
+  o.loop_search_radius_meters = 0.4;
+  o.loop_drift_per_meter = 0.05;
+  o.loop_max_search_radius_meters = 1.5;
+  o.loop_angular_window_radians = DegreesToRadians(25.0);
+  o.loop_query_keyframes = 3;
+  o.loop_consistency_keyframes = 0;
+  o.loop_min_score = 0.7;
+  o.loop_consistency_meters = 0.05;
+  o.loop_consistency_radians = DegreesToRadians(3.0);
+  return o;
+}
 
 StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
                                                   const std::string& path) {
@@ -108,11 +142,11 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
     throw InputError(path, 0, "stripe_slam.calibration must be refine|fixed");
   }
   if (options.column_stride < 1 || options.submap_seconds <= 0 ||
-      options.em_iterations < 1) {
+      options.em_iterations < 0) {
     throw InputError(path,
                      0,
-                     "stripe_slam: column_stride, submap_seconds and "
-                     "em_iterations must be positive");
+                     "stripe_slam: column_stride and submap_seconds must be "
+                     "positive, em_iterations >= 0 (0: submap SLAM only)");
   }
   return options;
 }

@@ -1,10 +1,17 @@
 #pragma once
 
+#include "backend/laser_slam/laser_slam_options.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <string>
 
 namespace stripeslam {
+
+// The 2D SLAM core's options for stripe submaps: a submap covers ~0.25 m
+// of walking and ~1 m of wall, so grids are finer and windows smaller than
+// for a laser log.
+LaserSlamOptions SubmapSlamDefaults();
 
 // Options of the joint smoother for stripe runs. Every default is listed by
 // `stripeslam config --defaults` and documented in docs/config.md.
@@ -18,7 +25,7 @@ struct StripeSmoothingOptions {
   std::string table_file;        // table.yaml for the disparity model
 
   // Front end.
-  int column_stride = 2;     // use every n-th detected column
+  int column_stride = 4;     // use every n-th detected column
   double min_quality = 0.2;  // detections below are dropped
   double max_range_m = 1.2;  // points farther from the camera dropped
 
@@ -28,8 +35,8 @@ struct StripeSmoothingOptions {
 
   // EM rounds of re-association and re-solving, and the association radius
   // schedule (linear from start to end).
-  int em_iterations = 6;
-  double association_radius_start_m = 0.10;
+  int em_iterations = 3;
+  double association_radius_start_m = 0.05;
   double association_radius_end_m = 0.03;
   double normal_radius_m = 0.06;         // neighbourhood for a local wall line
   double min_pan_separation_rad = 0.15;  // same-submap pairs need this much
@@ -38,12 +45,11 @@ struct StripeSmoothingOptions {
   double robust_scale = 2.0;     // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 
-  // Loop closures by correlative matching of submaps.
+  // Stage 1: the submaps through the 2D SLAM core (sequential matching,
+  // verified loop closures, robust pose graph) before the joint problem.
   bool loop_closure = true;
-  double loop_search_radius_m = 1.0;
-  double loop_search_angle_rad = 0.35;
-  double loop_min_score = 0.55;
-  double loop_min_separation_s = 20.0;  // in time, to be a loop at all
+  double submap_voxel_m = 0.01;  // one matching point per cell
+  LaserSlamOptions submap_slam = SubmapSlamDefaults();
 
   // Priors (1 sigma) around the nominal calibration.
   double prior_plane_tilt_rad = 0.06;  // ~3.4 deg
@@ -56,8 +62,9 @@ struct StripeSmoothingOptions {
   double prior_odometry_scale = 0.05;  // relative
   double prior_heading_drift_rad_per_m = 0.05;
   double prior_yaw_gain = 0.05;  // relative error of commanded turn rates
+  double prior_lateral_drift_m_per_m = 0.05;  // sideways slip per metre
 
-  int max_solver_iterations = 50;
+  int max_solver_iterations = 25;
   int threads = 1;
 };
 

@@ -1,7 +1,10 @@
 #include "backend/stripe_slam/stripe_smoother.h"
 
+#include "backend/laser_slam/scan_slam.h"
+#include "backend/map/stripe_map_points.h"
 #include "backend/scan_matching/scan_matcher.h"
 #include "backend/solver/solver_choice.h"
+#include "backend/stripe_slam/floor_hits.h"
 #include "backend/stripe_slam/point_associations.h"
 #include "backend/stripe_slam/stripe_residuals.h"
 #include "frontend/io/calibration_file.h"
@@ -19,6 +22,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <sys/resource.h>
 
@@ -26,6 +30,8 @@ namespace stripeslam {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+constexpr double kNominalOdometry[kOdometrySize] = {1.0, 0.0, 0.0, 0.0};
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -53,7 +59,8 @@ struct Variables {
   std::array<double, kLaserDeltaSize> laser{0, 0, 0};
   std::array<double, kMountSize> mount{0, 0, 0, 0, 0, 0};
   std::array<double, kGroundBiasSize> ground{0, 0, 0};
-  std::array<double, 3> odometry{1.0, 0.0, 0.0};  // scale, drift, yaw gain
+  // scale, heading drift, yaw gain, lateral drift (kOdometrySize)
+  std::array<double, kOdometrySize> odometry{1.0, 0.0, 0.0, 0.0};
 };
 
 struct LoopClosure {
@@ -106,6 +113,10 @@ class StripeSmoother {
     }
     BuildSubmaps();
     InitializeVariables();
+    start = Clock::now();
+    FindFloorHitsFirst();
+    SubmapSlam();
+    stage_seconds_["submap_slam"] = SecondsSince(start);
     start = Clock::now();
     Optimize();
     stage_seconds_["optimize"] = SecondsSince(start);
@@ -251,6 +262,98 @@ class StripeSmoother {
     return frames_[submaps_[k].anchor_frame].timestamp_ns;
   }
 
+  // Floor hits pin the laser plane before any pose is known (see
+  // floor_hits.h): they start the plane at its floor estimate and mark the
+  // points that are free space, not walls.
+  void FindFloorHitsFirst() {
+    floor_.assign(observations_.size(), false);
+    if (!Refining()) {
+      std::vector<Eigen::Vector2d> points;
+      std::vector<bool> valid;
+      std::vector<double> heights;
+      ProjectAll(&points, &valid, &heights);
+      for (size_t i = 0; i < observations_.size(); ++i) {
+        floor_[i] = valid[i] && std::abs(heights[i]) < 0.015;
+      }
+      return;
+    }
+    // Search within two prior sigmas of the nominal plane.
+    FloorHitSearchOptions search_options;
+    search_options.max_tilt_from_prior_rad = 2 * options_.prior_plane_tilt_rad;
+    search_options.max_offset_from_prior_m = 2 * options_.prior_plane_offset_m;
+    const FloorHitSearch search =
+        FindFloorHits(geometry_,
+                      observations_,
+                      variables_.mount.data(),
+                      variables_.ground.data(),
+                      geometry_.laser.Apply(variables_.laser.data()),
+                      search_options);
+    floor_search_candidates_ = search.candidates;
+    floor_search_inliers_ = search.inliers;
+    if (!search.found) return;
+    floor_ = search.floor_hit;
+    const Eigen::Vector3d delta = geometry_.laser.DeltaOf(search.plane);
+    std::copy(delta.data(), delta.data() + 3, variables_.laser.begin());
+  }
+
+  // Stage 1: the submaps as 2D scans through the laser SLAM core
+  // (sequential matching, verified loop closures, robust pose graph) at
+  // the current calibration; gives the poses the joint problem starts from
+  // and its loop closures.
+  void SubmapSlam() {
+    std::vector<SlamScan> scans(submaps_.size());
+    for (size_t k = 0; k < submaps_.size(); ++k) {
+      scans[k].timestamp_ns = AnchorTime(k);
+      scans[k].odometry = PoseOf(initial_poses_[k]);
+      if (k > 0) {
+        scans[k].has_odometry_covariance = true;
+        scans[k].odometry_covariance = odometry_steps_[k - 1].covariance;
+      }
+    }
+    std::vector<WeightedPoints2D> points(submaps_.size());
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      if (floor_[i]) continue;
+      const StripeObservation& obs = observations_[i];
+      Eigen::Vector3d in_base;
+      if (!ObservationPointInBase(geometry_,
+                                  obs,
+                                  variables_.laser.data(),
+                                  variables_.mount.data(),
+                                  variables_.ground.data(),
+                                  &in_base)) {
+        continue;
+      }
+      points[obs.submap].push_back(
+          {obs.anchor_from_frame * Eigen::Vector2d(in_base.head<2>()), 1.0});
+    }
+    for (size_t k = 0; k < submaps_.size(); ++k) {
+      scans[k].match_points = VoxelFilter(points[k], options_.submap_voxel_m);
+    }
+    LaserSlamOptions slam = options_.submap_slam;
+    slam.keyframe_distance_meters = 0;  // every submap is a keyframe
+    slam.keyframe_rotation_radians = 0;
+    slam.refine_all_scans = false;
+    slam.quiet = true;
+    slam.loop_closure = options_.loop_closure;
+    slam.num_threads = options_.threads;
+    const SmoothingResult result = SmoothScans(std::move(scans), slam);
+    for (size_t k = 0; k < submaps_.size(); ++k) {
+      const SE2d& pose = result.trajectory[k].world_from_base;
+      variables_.poses[k] = {pose.x, pose.y, pose.theta};
+    }
+    loop_closures_.clear();
+    for (const PoseGraphEdge& edge : result.graph.edges) {
+      if (!edge.loop_closure) continue;
+      LoopClosure closure;
+      closure.a = edge.from;
+      closure.b = edge.to;
+      closure.a_from_b = edge.measurement;
+      closure.information = edge.information;
+      loop_closures_.push_back(closure);
+    }
+    slam_report_ = result.report;
+  }
+
   // Points of every observation in world at the current variables; false
   // where the ray misses the plane.
   void ProjectAll(std::vector<Eigen::Vector2d>* points,
@@ -285,69 +388,6 @@ class StripeSmoother {
     }
   }
 
-  void FindLoopClosures(const std::vector<Eigen::Vector2d>& points,
-                        const std::vector<bool>& usable) {
-    loop_closures_.clear();
-    const int64_t min_separation_ns =
-        static_cast<int64_t>(options_.loop_min_separation_s * 1e9);
-    // Points of each submap in its anchor frame.
-    std::vector<WeightedPoints2D> local(submaps_.size());
-    for (size_t i = 0; i < observations_.size(); ++i) {
-      if (!usable[i]) continue;
-      const int s = observations_[i].submap;
-      local[s].push_back(
-          {PoseOf(variables_.poses[s]).inverse() * points[i], 1.0});
-    }
-    ScanMatcherOptions matcher;
-    matcher.correlative.linear_window_meters = options_.loop_search_radius_m;
-    matcher.correlative.angular_window_radians = options_.loop_search_angle_rad;
-    matcher.min_score = options_.loop_min_score;
-    LikelihoodGridOptions grid_options;
-    grid_options.resolution_meters = 0.02;
-    grid_options.sigma_meters = 0.03;
-    for (size_t b = 0; b < submaps_.size(); ++b) {
-      if (local[b].size() < 30) continue;
-      const SE2d world_from_b = PoseOf(variables_.poses[b]);
-      // The older submap nearest in the current estimate, far enough in time.
-      int best = -1;
-      double best_distance = options_.loop_search_radius_m + 0.5;
-      for (size_t a = 0; a < b; ++a) {
-        if (AnchorTime(b) - AnchorTime(a) < min_separation_ns) continue;
-        const double distance = (PoseOf(variables_.poses[a]).translation() -
-                                 world_from_b.translation())
-                                    .norm();
-        if (distance < best_distance && local[a].size() >= 30) {
-          best_distance = distance;
-          best = static_cast<int>(a);
-        }
-      }
-      if (best < 0) continue;
-      // The map: the older submap and its neighbours, in its anchor frame.
-      const SE2d a_from_world = PoseOf(variables_.poses[best]).inverse();
-      WeightedPoints2D map_points;
-      for (int n = std::max(0, best - 1);
-           n <= std::min<int>(static_cast<int>(submaps_.size()) - 1, best + 1);
-           ++n) {
-        if (static_cast<size_t>(n) >= b) continue;
-        const SE2d a_from_n = a_from_world * PoseOf(variables_.poses[n]);
-        for (const auto& p : local[n])
-          map_points.push_back({a_from_n * p.point, 1.0});
-      }
-      const LikelihoodGrid grid(map_points, grid_options);
-      const SE2d a_from_b_guess = a_from_world * world_from_b;
-      const ScanMatchResult match =
-          MatchScan(grid, local[b], a_from_b_guess, matcher);
-      if (!match.success || match.score < options_.loop_min_score) continue;
-      LoopClosure closure;
-      closure.a = best;
-      closure.b = static_cast<int>(b);
-      closure.a_from_b = match.map_from_scan;
-      closure.information = match.information;
-      closure.score = match.score;
-      loop_closures_.push_back(closure);
-    }
-  }
-
   void Optimize() {
     const int rounds = options_.em_iterations;
     Progress progress("smoothing", rounds);
@@ -374,7 +414,6 @@ class StripeSmoother {
         floor[i] = is_floor && in_problem_[i];
         wall[i] = !is_floor && in_problem_[i];
       }
-      if (options_.loop_closure && round == 1) FindLoopClosures(points, wall);
       const std::vector<PointAssociation> associations =
           AssociatePoints(observations_, points, wall, association);
       SolveRound(associations, floor);
@@ -396,7 +435,7 @@ class StripeSmoother {
     problem.AddParameterBlock(laser, 3);
     problem.AddParameterBlock(mount, 6);
     problem.AddParameterBlock(ground, 3);
-    problem.AddParameterBlock(odometry, 3);
+    problem.AddParameterBlock(odometry, kOdometrySize);
     for (auto& pose : variables_.poses)
       problem.AddParameterBlock(pose.data(), 3);
     problem.SetParameterBlockConstant(variables_.poses[0].data());
@@ -487,8 +526,12 @@ class StripeSmoother {
             prior_.ground.data(),
             i,
             o.prior_ground_angle_rad);
-    const double odometry_mean[3] = {1.0, 0.0, 0.0};
+    const double odometry_mean[kOdometrySize] = {1.0, 0.0, 0.0, 0.0};
     bound(variables_.odometry.data(), odometry_mean, 0, o.prior_odometry_scale);
+    bound(variables_.odometry.data(),
+          odometry_mean,
+          3,
+          o.prior_lateral_drift_m_per_m);
     bound(variables_.odometry.data(),
           odometry_mean,
           1,
@@ -508,36 +551,48 @@ class StripeSmoother {
     double* mount = variables_.mount.data();
     double* ground = variables_.ground.data();
     double* odometry = variables_.odometry.data();
+    // Ranges at the current calibration: the reference of each residual's
+    // scale factor (stripe_residuals.h).
+    const auto range_of = [&](const StripeObservation& obs) {
+      Eigen::Vector3d p;
+      ObservationPointInBase(geometry_, obs, laser, mount, ground, &p);
+      return std::max(p.head<2>().norm(), 0.05);
+    };
     for (const PointAssociation& a : associations) {
       const StripeObservation* oa = &observations_[a.a];
       const StripeObservation* ob = &observations_[a.b];
       double* pose_a = variables_.poses[oa->submap].data();
+      const double range = range_of(*oa);
       if (oa->submap == ob->submap) {
-        problem->AddResidualBlock(SameSubmapPointToLineResidual::Create(
-                                      &geometry_, oa, ob, a.normal, a.sigma_m),
-                                  loss,
-                                  pose_a,
-                                  laser,
-                                  mount,
-                                  ground,
-                                  odometry);
+        problem->AddResidualBlock(
+            SameSubmapPointToLineResidual::Create(
+                &geometry_, oa, ob, a.normal, a.sigma_m, range),
+            loss,
+            pose_a,
+            laser,
+            mount,
+            ground,
+            odometry);
       } else {
-        problem->AddResidualBlock(PointToLineResidual::Create(
-                                      &geometry_, oa, ob, a.normal, a.sigma_m),
-                                  loss,
-                                  pose_a,
-                                  variables_.poses[ob->submap].data(),
-                                  laser,
-                                  mount,
-                                  ground,
-                                  odometry);
+        problem->AddResidualBlock(
+            PointToLineResidual::Create(
+                &geometry_, oa, ob, a.normal, a.sigma_m, range),
+            loss,
+            pose_a,
+            variables_.poses[ob->submap].data(),
+            laser,
+            mount,
+            ground,
+            odometry);
       }
     }
     for (size_t i = 0; i < floor.size(); ++i) {
       if (!floor[i]) continue;
       problem->AddResidualBlock(
-          FloorHitResidual::Create(
-              &geometry_, &observations_[i], options_.floor_sigma_m),
+          FloorHitResidual::Create(&geometry_,
+                                   &observations_[i],
+                                   options_.floor_sigma_m,
+                                   range_of(observations_[i])),
           loss,
           laser,
           mount,
@@ -577,12 +632,13 @@ class StripeSmoother {
               {o.prior_ground_height_m,
                o.prior_ground_angle_rad,
                o.prior_ground_angle_rad});
-    const double odometry_mean[3] = {1.0, 0.0, 0.0};
+    const double odometry_mean[kOdometrySize] = {1.0, 0.0, 0.0, 0.0};
     add_prior(variables_.odometry.data(),
               odometry_mean,
               {o.prior_odometry_scale,
                o.prior_heading_drift_rad_per_m,
-               o.prior_yaw_gain});
+               o.prior_yaw_gain,
+               o.prior_lateral_drift_m_per_m});
   }
 
   // Standard deviations of the calibration from the final problem (the
@@ -619,7 +675,7 @@ class StripeSmoother {
       problem.AddParameterBlock(pose.data(), 3);
       problem.SetParameterBlockConstant(pose.data());
     }
-    problem.AddParameterBlock(variables_.odometry.data(), 3);
+    problem.AddParameterBlock(variables_.odometry.data(), kOdometrySize);
     problem.SetParameterBlockConstant(variables_.odometry.data());
     AddMeasurementResiduals(associations, floor, nullptr, &problem);
     AddPriors(&problem);
@@ -711,10 +767,9 @@ class StripeSmoother {
 
   SE2d FramePose(const std::vector<std::array<double, 3>>& poses,
                  int f,
-                 double scale) const {
-    const SE2d& a = anchor_from_frame_[f];
+                 const double* odometry) const {
     return PoseOf(poses[frames_[f].submap]) *
-           SE2d(a.x * scale, a.y * scale, a.theta);
+           CorrectedAnchorFromFrame(anchor_from_frame_[f], odometry);
   }
 
   SmoothingResult MakeResult() const {
@@ -724,9 +779,10 @@ class StripeSmoother {
       const int frame = static_cast<int>(f);
       result.trajectory.push_back(
           {frames_[f].timestamp_ns,
-           FramePose(variables_.poses, frame, variables_.odometry[0])});
+           FramePose(variables_.poses, frame, variables_.odometry.data())});
       result.initial_trajectory.push_back(
-          {frames_[f].timestamp_ns, FramePose(initial_poses_, frame, 1.0)});
+          {frames_[f].timestamp_ns,
+           FramePose(initial_poses_, frame, kNominalOdometry)});
     }
     // Map scans from every detection, re-projected with the final
     // calibration.
@@ -751,11 +807,7 @@ class StripeSmoother {
           continue;
         }
         scan.points_in_base.push_back(p.cast<float>());
-        if (std::abs(p.z()) < 0.015) {
-          scan.free_ends_in_base.push_back(p.head<2>().cast<float>());
-        } else {
-          scan.hits_in_base.push_back(p.head<2>().cast<float>());
-        }
+        AddStripePoint(p, StripeMapPointOptions(), &scan);
       }
       result.scans.push_back(std::move(scan));
     }
@@ -813,7 +865,11 @@ class StripeSmoother {
         {"constrained_by_data", constrained},
         {"odometry_scale", variables_.odometry[0]},
         {"heading_drift_rad_per_m", variables_.odometry[1]},
-        {"yaw_gain_correction", variables_.odometry[2]}};
+        {"yaw_gain_correction", variables_.odometry[2]},
+        {"lateral_drift_m_per_m", variables_.odometry[3]}};
+    report["submap_slam"] = slam_report_;
+    report["floor_search"] = {{"candidates", floor_search_candidates_},
+                              {"inliers", floor_search_inliers_}};
     report["scale_fixed_by"] = Refining() && last_floor_hits_ > 0
                                    ? "floor hits"
                                    : "motion model prior";
@@ -836,6 +892,9 @@ class StripeSmoother {
   std::vector<FrameRecord> frames_;
   std::vector<StripeObservation> observations_;
   std::vector<bool> in_problem_;
+  std::vector<bool> floor_;  // floor hits (free space, metric anchor)
+  int floor_search_candidates_ = 0, floor_search_inliers_ = 0;
+  nlohmann::json slam_report_;
   std::vector<SE2d> anchor_from_frame_;
   std::vector<Submap> submaps_;
   std::vector<RelativeMotion> odometry_steps_;

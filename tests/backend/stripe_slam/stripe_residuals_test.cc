@@ -44,13 +44,17 @@ TEST(StripeResiduals, PointToLineIsZeroForTheSamePointAndOneSigmaPerSigma) {
   StripeObservation b = a;
   b.submap = 1;
   const Eigen::Vector2d normal(0.0, 1.0);
-  std::unique_ptr<ceres::CostFunction> cost(
-      PointToLineResidual::Create(&geometry, &a, &b, normal, 0.003));
   double pose_a[3] = {0.5, -0.2, 0.3}, pose_b[3] = {0.5, -0.2, 0.3};
   double laser[3] = {0.01, -0.02, 0.001};
   double mount[6] = {0.01, 0.0, -0.01, 0, 0, 0};
   double ground[3] = {0.002, 0.01, -0.01};
-  double odometry[3] = {1.02, 0.0, 0.0};
+  Eigen::Vector3d in_base;
+  ASSERT_TRUE(
+      ObservationPointInBase(geometry, a, laser, mount, ground, &in_base));
+  const double range = in_base.head<2>().norm();
+  std::unique_ptr<ceres::CostFunction> cost(
+      PointToLineResidual::Create(&geometry, &a, &b, normal, 0.003, range));
+  double odometry[4] = {1.02, 0.0, 0.0, 0.0};
   const double* parameters[] = {pose_a, pose_b, laser, mount, ground, odometry};
   double residual = std::nan("");
   ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
@@ -59,27 +63,38 @@ TEST(StripeResiduals, PointToLineIsZeroForTheSamePointAndOneSigmaPerSigma) {
   pose_b[1] += 0.003;
   ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
   EXPECT_NEAR(residual, -1.0, 1e-6);
+  // Associated when the point was twice as far (a larger run): the sigma
+  // shrinks with the range, so the same offset weighs twice as much.
+  std::unique_ptr<ceres::CostFunction> far(
+      PointToLineResidual::Create(&geometry, &a, &b, normal, 0.003, 2 * range));
+  ASSERT_TRUE(far->Evaluate(parameters, &residual, nullptr));
+  EXPECT_NEAR(residual, -2.0, 1e-6);
 }
 
 TEST(StripeResiduals, FloorHitMeasuresHeight) {
   const StripeGeometry geometry = SampleGeometry();
   const std::vector<double> joints = {0.5, 0.0, 0.0};
   const StripeObservation obs = MakeObservation(geometry, joints, 0.0);
-  std::unique_ptr<ceres::CostFunction> cost(
-      FloorHitResidual::Create(&geometry, &obs, 0.002));
   double laser[3] = {0, 0, 0}, mount[6] = {0, 0, 0, 0, 0, 0},
          ground[3] = {0, 0, 0};
+  Eigen::Vector3d p;
+  ASSERT_TRUE(ObservationPointInBase(geometry, obs, laser, mount, ground, &p));
+  const double range = p.head<2>().norm();
+  std::unique_ptr<ceres::CostFunction> cost(
+      FloorHitResidual::Create(&geometry, &obs, 0.002, range));
   const double* parameters[] = {laser, mount, ground};
   double residual = 0;
   ASSERT_TRUE(cost->Evaluate(parameters, &residual, nullptr));
-  Eigen::Vector3d p;
-  ASSERT_TRUE(ObservationPointInBase(geometry, obs, laser, mount, ground, &p));
   EXPECT_NEAR(residual, p.z() / 0.002, 1e-9);
-  // A height bias of +1 cm (reported minus true) lowers the point by 1 cm.
+  // A height bias of +1 cm (reported minus true) lowers the point by 1 cm;
+  // its sigma follows its new range.
   ground[0] = 0.01;
+  Eigen::Vector3d q;
+  ASSERT_TRUE(ObservationPointInBase(geometry, obs, laser, mount, ground, &q));
+  EXPECT_NEAR(q.z() - p.z(), -0.01, 1e-9);
   double biased = 0;
   ASSERT_TRUE(cost->Evaluate(parameters, &biased, nullptr));
-  EXPECT_NEAR((biased - residual) * 0.002, -0.01, 1e-9);
+  EXPECT_NEAR(biased, q.z() / (0.002 * q.head<2>().norm() / range), 1e-9);
 }
 
 TEST(StripeResiduals, OdometryResidualWeighsWithUpperCholesky) {
@@ -89,7 +104,7 @@ TEST(StripeResiduals, OdometryResidualWeighsWithUpperCholesky) {
   const Eigen::Matrix3d s = Eigen::LLT<Eigen::Matrix3d>(information).matrixU();
   std::unique_ptr<ceres::CostFunction> cost(
       OdometryResidual::Create(measured, 0.2, s));
-  double a[3] = {0, 0, 0}, b[3] = {0.21, 0.0, 0.12}, odometry[3] = {1, 0, 0};
+  double a[3] = {0, 0, 0}, b[3] = {0.21, 0.0, 0.12}, odometry[4] = {1, 0, 0, 0};
   const double* parameters[] = {a, b, odometry};
   double r[3];
   ASSERT_TRUE(cost->Evaluate(parameters, r, nullptr));

@@ -1,5 +1,6 @@
 #include "backend/stripe_slam/stripe_smoother.h"
 
+#include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
 #include "simulation/simulate_run.h"
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -55,6 +57,42 @@ TEST(StripeSmoother, SmoothsAShortSimulatedRunOneRowPerFrame) {
   const double scale = result.report["calibration"]["odometry_scale"];
   EXPECT_GT(scale, 0.84);
   EXPECT_LT(scale, 1.16);
+}
+
+// Floor hits pin the laser plane before any pose is known: with no joint
+// rounds at all, the plane the smoother reports is the floor fit, and it
+// must be far closer to the simulator's true plane than the nominal one.
+// Seed 18's true plane tilts down (normal z 0.104 vs nominal 0.070), so the
+// stripe meets the floor within range; seeds whose laser tilts up have no
+// floor hits and keep the prior (not tested here).
+TEST(StripeSmoother, FloorHitsRecoverThePerturbedLaserPlane) {
+  const std::string folder =
+      testing::TemporaryFolder("smoother-floor") + "/run";
+  SimulationOptions options;
+  options.scene = "loop";
+  options.seed = 18;
+  options.frames = 100;
+  SimulateRun(options, folder);
+  StripeSmoothingOptions smoothing;
+  smoothing.em_iterations = 0;
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  ASSERT_TRUE(result.calibration_yaml.has_value());
+  const std::string estimate_path = folder + "/../estimate.yaml";
+  std::ofstream(estimate_path) << *result.calibration_yaml;
+  const LaserPlaned estimate =
+      *ReadCalibrationFile(estimate_path).values.laser_plane;
+  const LaserPlaned truth =
+      *ReadCalibrationFile(folder + ".truth.yaml").values.laser_plane;
+  const LaserPlaned nominal = ReadRecordedRun(folder, true).laser.plane;
+  const auto angle = [](const LaserPlaned& a, const LaserPlaned& b) {
+    return std::acos(std::min(1.0, a.normal.dot(b.normal)));
+  };
+  EXPECT_GT(result.report["floor_search"]["inliers"].get<int>(), 500);
+  EXPECT_LT(angle(estimate, truth), DegreesToRadians(0.5));
+  EXPECT_LT(angle(estimate, truth), 0.5 * angle(nominal, truth));
+  // The offset d is not asserted: the floor fixes d relative to the
+  // camera's height, i.e. only together with the body-height bias.
+  EXPECT_LT(std::abs(estimate.d - truth.d), 2 * smoothing.prior_plane_offset_m);
 }
 
 }  // namespace

@@ -239,7 +239,11 @@ TEST_P(StripeFloors, MeetsAccuracyTargets) {
   const SimulationOptions options =
       OptionsFromEnvironment(GetParam().first, GetParam().second);
   const SimulatedStripeFrames frames = testing::MakeSimulatedStripeFrames(
-      options, testing::TemporaryFolder("fe-sim") + "/run");
+      options,
+      // One folder per case: ctest runs the cases in parallel.
+      testing::TemporaryFolder(std::string("fe-sim-") + GetParam().first + "-" +
+                               std::to_string(GetParam().second)) +
+          "/run");
   StripeDetectorOptions detector_options;
   detector_options.color = LaserColor::Parse(frames.run.laser.color);
   const StripeScore s = Evaluate(frames, StripeDetector(detector_options));

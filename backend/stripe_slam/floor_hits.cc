@@ -1,0 +1,173 @@
+#include "backend/stripe_slam/floor_hits.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <random>
+
+namespace stripeslam {
+namespace {
+
+// Where the observation's camera ray meets the floor (z = 0 in base), in
+// the laser's frame; false if the ray does not reach the floor in range.
+bool FloorPointInLaserFrame(const StripeGeometry& geometry,
+                            const StripeObservation& obs,
+                            const double* mount,
+                            const double* ground_bias,
+                            double max_distance_m,
+                            Eigen::Vector3d* point,
+                            Eigen::Vector3d* camera) {
+  Rigid3d body_from_cam;
+  const Rigid3d base_from_cam = BaseFromCamera(geometry.chain,
+                                               obs.joints,
+                                               obs.ground,
+                                               mount,
+                                               ground_bias,
+                                               &body_from_cam);
+  const Eigen::Vector3d direction = base_from_cam.rotation * obs.ray_in_cam;
+  const Eigen::Vector3d& origin = base_from_cam.translation;
+  if (direction.z() > -1e-6) return false;
+  const double t = -origin.z() / direction.z();
+  if (!(t > 0) || t * direction.head<2>().norm() > max_distance_m) {
+    return false;
+  }
+  if (geometry.laser_frame == "body") {
+    *point = body_from_cam.translation +
+             t * (body_from_cam.rotation * obs.ray_in_cam);
+  } else {
+    *point = t * obs.ray_in_cam;
+  }
+  return true;
+}
+
+// Least-squares plane through `points[i]` for the marked indices, its
+// normal on the side of `orientation`.
+LaserPlaned FitPlane(const std::vector<Eigen::Vector3d>& points,
+                     const std::vector<int>& indices,
+                     const Eigen::Vector3d& orientation) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : indices) mean += points[i];
+  mean /= static_cast<double>(indices.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (int i : indices) {
+    const Eigen::Vector3d q = points[i] - mean;
+    scatter += q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+  LaserPlaned plane;
+  plane.normal = eigen.eigenvectors().col(0);
+  if (plane.normal.dot(orientation) < 0) plane.normal = -plane.normal;
+  plane.d = -plane.normal.dot(mean);
+  return plane;
+}
+
+}  // namespace
+
+FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
+                             const std::vector<StripeObservation>& observations,
+                             const double* mount,
+                             const double* ground_bias,
+                             const LaserPlaned& prior_plane,
+                             const FloorHitSearchOptions& options) {
+  FloorHitSearch search;
+  search.floor_hit.assign(observations.size(), false);
+  search.plane = prior_plane;
+  std::vector<Eigen::Vector3d> points, cameras;
+  std::vector<int> owner;  // observation of each candidate
+  for (size_t i = 0; i < observations.size(); ++i) {
+    if (observations[i].use_fixed_point) continue;
+    Eigen::Vector3d p, camera;
+    if (FloorPointInLaserFrame(geometry,
+                               observations[i],
+                               mount,
+                               ground_bias,
+                               options.max_floor_distance_m,
+                               &p,
+                               &camera)) {
+      points.push_back(p);
+      cameras.push_back(camera);
+      owner.push_back(static_cast<int>(i));
+    }
+  }
+  search.candidates = static_cast<int>(points.size());
+  if (search.candidates < options.min_inliers) return search;
+
+  const auto plausible = [&](const LaserPlaned& plane) {
+    const double cos_tilt =
+        std::clamp(plane.normal.dot(prior_plane.normal), -1.0, 1.0);
+    return std::acos(cos_tilt) <= options.max_tilt_from_prior_rad &&
+           std::abs(plane.d - prior_plane.d) <= options.max_offset_from_prior_m;
+  };
+  // Inliers of a plane, or none when the plane is impossible: a pixel
+  // whose ray meets the floor before it meets the laser plane would be a
+  // stripe seen under the floor. Walls put the floor point beyond the
+  // plane, a wrong plane fitted through such points puts others before it.
+  const double violation_m = 3 * options.inlier_distance_m;
+  const auto inliers_of = [&](const LaserPlaned& plane) {
+    std::vector<int> inliers;
+    int violations = 0;
+    for (int i = 0; i < search.candidates; ++i) {
+      const double distance = plane.Distance(points[i]);
+      if (std::abs(distance) < options.inlier_distance_m) {
+        inliers.push_back(i);
+      } else if (distance * plane.Distance(cameras[i]) > 0 &&
+                 std::abs(distance) > violation_m) {
+        ++violations;
+      }
+    }
+    if (violations > options.max_violation_fraction * search.candidates) {
+      inliers.clear();
+    }
+    return inliers;
+  };
+  // The prior plane itself competes, so a run with too few floor points
+  // for a sampled plane to win keeps it.
+  std::vector<int> best = inliers_of(prior_plane);
+  LaserPlaned best_plane = prior_plane;
+  std::mt19937 random(options.seed);
+  std::uniform_int_distribution<int> pick(0, search.candidates - 1);
+  for (int iteration = 0; iteration < options.ransac_iterations; ++iteration) {
+    const Eigen::Vector3d& a = points[pick(random)];
+    const Eigen::Vector3d& b = points[pick(random)];
+    const Eigen::Vector3d& c = points[pick(random)];
+    Eigen::Vector3d normal = (b - a).cross(c - a);
+    if (normal.norm() < 1e-9) continue;
+    LaserPlaned plane;
+    plane.normal = normal.normalized();
+    if (plane.normal.dot(prior_plane.normal) < 0) plane.normal = -plane.normal;
+    plane.d = -plane.normal.dot(a);
+    if (!plausible(plane)) continue;
+    std::vector<int> inliers = inliers_of(plane);
+    if (inliers.size() > best.size()) {
+      best = std::move(inliers);
+      best_plane = plane;
+    }
+  }
+  const auto enough = [&](size_t inliers) {
+    return static_cast<int>(inliers) >= options.min_inliers &&
+           static_cast<double>(inliers) >=
+               options.min_inlier_fraction * search.candidates;
+  };
+  if (!enough(best.size())) return search;
+  // Polish: refit to the inliers, re-collect, refit.
+  for (int pass = 0; pass < 2; ++pass) {
+    const LaserPlaned refit = FitPlane(points, best, prior_plane.normal);
+    if (!plausible(refit)) break;
+    std::vector<int> inliers = inliers_of(refit);
+    if (!enough(inliers.size())) break;
+    best_plane = refit;
+    best = std::move(inliers);
+  }
+  double sum_squares = 0;
+  for (int i : best) {
+    search.floor_hit[owner[i]] = true;
+    sum_squares += std::pow(best_plane.Distance(points[i]), 2);
+  }
+  search.found = true;
+  search.plane = best_plane;
+  search.inliers = static_cast<int>(best.size());
+  search.rms_m = std::sqrt(sum_squares / static_cast<double>(best.size()));
+  return search;
+}
+
+}  // namespace stripeslam

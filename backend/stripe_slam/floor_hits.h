@@ -1,0 +1,57 @@
+#pragma once
+
+#include "backend/stripe_slam/stripe_observation.h"
+#include "frontend/geometry/laser_plane.h"
+#include "frontend/range/stripe_geometry.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace stripeslam {
+
+struct FloorHitSearchOptions {
+  // Only rays meeting the floor this close to the camera are candidates.
+  double max_floor_distance_m = 1.6;
+  // A candidate within this distance of the plane is a floor hit.
+  double inlier_distance_m = 0.003;
+  // The plane found must stay within these of the prior plane.
+  double max_tilt_from_prior_rad = 0.25;
+  double max_offset_from_prior_m = 0.02;
+  // A plane that puts more than this fraction of the candidates' floor
+  // points before it (stripes under the floor) is impossible.
+  double max_violation_fraction = 0.02;
+  int ransac_iterations = 400;
+  int min_inliers = 200;
+  // ... and at least this fraction of the candidates: a run whose laser
+  // meets the floor out of range has no floor hits, and a plane through a
+  // few coincidental wall points must not replace the prior.
+  double min_inlier_fraction = 0.15;
+  uint32_t seed = 1;
+};
+
+struct FloorHitSearch {
+  bool found = false;
+  std::vector<bool> floor_hit;  // per observation
+  LaserPlaned plane;            // in the laser's frame, fitted to the hits
+  int candidates = 0;
+  int inliers = 0;
+  double rms_m = 0;
+};
+
+// Finds the stripe points that lie on the floor without knowing any pose or
+// the laser plane: the camera ray of every pixel meets the floor, whose place
+// relative to the camera the chain and the ground estimate give metrically.
+// For a floor hit that meeting point lies on the laser plane, which is
+// rigid in the laser's frame; for a wall hit it lies behind the wall, off
+// the plane by (t_floor / t_wall - 1) d. RANSAC over the meeting points in
+// the laser's frame finds the plane and its inliers, the floor hits. The
+// fitted plane is a metric estimate of the laser plane (under the given
+// mount and ground bias).
+FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
+                             const std::vector<StripeObservation>& observations,
+                             const double* mount,
+                             const double* ground_bias,
+                             const LaserPlaned& prior_plane,
+                             const FloorHitSearchOptions& options);
+
+}  // namespace stripeslam
