@@ -53,6 +53,7 @@ const std::map<std::string, Field>& Fields() {
       {"min_pan_separation_rad", MakeField(&O::min_pan_separation_rad)},
       {"model_sigma_m", MakeField(&O::model_sigma_m)},
       {"floor_sigma_m", MakeField(&O::floor_sigma_m)},
+      {"floor_height_m", MakeField(&O::floor_height_m)},
       {"robust_scale", MakeField(&O::robust_scale)},
       {"max_points_per_submap", MakeField(&O::max_points_per_submap)},
       {"loop_closure", MakeField(&O::loop_closure)},

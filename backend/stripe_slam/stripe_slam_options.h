@@ -42,7 +42,11 @@ struct StripeSmoothingOptions {
   double min_pan_separation_rad = 0.15;  // same-submap pairs need this much
   double model_sigma_m = 0.003;  // floor of every point residual's sigma
   double floor_sigma_m = 0.002;  // floor-hit height sigma
-  double robust_scale = 2.0;     // Cauchy loss scale, in sigmas
+  // In the joint rounds a point this close to the floor (at the current
+  // calibration) is a floor hit; wall points just above the floor fall
+  // inside too, always on the high side.
+  double floor_height_m = 0.005;
+  double robust_scale = 2.0;  // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 
   // Stage 1: the submaps through the 2D SLAM core (sequential matching,

@@ -273,7 +273,7 @@ class StripeSmoother {
       std::vector<double> heights;
       ProjectAll(&points, &valid, &heights);
       for (size_t i = 0; i < observations_.size(); ++i) {
-        floor_[i] = valid[i] && std::abs(heights[i]) < 0.015;
+        floor_[i] = valid[i] && std::abs(heights[i]) < options_.floor_height_m;
       }
       return;
     }
@@ -410,7 +410,7 @@ class StripeSmoother {
       std::vector<bool> floor(observations_.size(), false);
       for (size_t i = 0; i < observations_.size(); ++i) {
         if (!valid[i]) continue;
-        const bool is_floor = std::abs(heights[i]) < 0.015;
+        const bool is_floor = std::abs(heights[i]) < options_.floor_height_m;
         floor[i] = is_floor && in_problem_[i];
         wall[i] = !is_floor && in_problem_[i];
       }
@@ -655,7 +655,7 @@ class StripeSmoother {
         floor(observations_.size(), false);
     for (size_t i = 0; i < observations_.size(); ++i) {
       if (!valid[i] || !in_problem_[i]) continue;
-      (std::abs(heights[i]) < 0.015 ? floor : wall)[i] = true;
+      (std::abs(heights[i]) < options_.floor_height_m ? floor : wall)[i] = true;
     }
     AssociationOptions association;
     association.radius_m = options_.association_radius_end_m;

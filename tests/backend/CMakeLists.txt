@@ -37,6 +37,9 @@ stripeslam_add_test(NAME evaluation_test
 stripeslam_add_benchmark(NAME laser_slam_benchmark
   SRCS laser_slam_benchmark.cc
   LINK_LIBS stripeslam_backend)
+stripeslam_add_benchmark(NAME stripe_slam_benchmark
+  SRCS stripe_slam_benchmark.cc
+  LINK_LIBS stripeslam_backend stripeslam_simulation)
 stripeslam_add_test(NAME stripe_slam_test
   SRCS stripe_slam/stripe_residuals_test.cc stripe_slam/stripe_smoother_test.cc
        ../support/sample_run.cc
