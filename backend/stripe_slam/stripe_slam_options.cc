@@ -58,6 +58,7 @@ const std::map<std::string, Field>& Fields() {
       {"max_points_per_submap", MakeField(&O::max_points_per_submap)},
       {"loop_closure", MakeField(&O::loop_closure)},
       {"submap_voxel_m", MakeField(&O::submap_voxel_m)},
+      {"joint_trajectory", MakeField(&O::joint_trajectory)},
       {"prior_plane_tilt_rad", MakeField(&O::prior_plane_tilt_rad)},
       {"prior_plane_offset_m", MakeField(&O::prior_plane_offset_m)},
       {"prior_mount_rotation_rad", MakeField(&O::prior_mount_rotation_rad)},

@@ -52,6 +52,9 @@ struct StripeSmoothingOptions {
   // Stage 1: the submaps through the 2D SLAM core (sequential matching,
   // verified loop closures, robust pose graph) before the joint problem.
   bool loop_closure = true;
+  // false: the joint rounds calibrate, and the output trajectory is stage 1
+  // run again at the refined calibration; true: the joint rounds' poses.
+  bool joint_trajectory = false;
   double submap_voxel_m = 0.01;  // one matching point per cell
   LaserSlamOptions submap_slam = SubmapSlamDefaults();
 

@@ -119,10 +119,23 @@ class StripeSmoother {
     stage_seconds_["submap_slam"] = SecondsSince(start);
     start = Clock::now();
     Optimize();
+    joint_odometry_ = variables_.odometry;
     stage_seconds_["optimize"] = SecondsSince(start);
     start = Clock::now();
     ComputeCovariance();
     stage_seconds_["covariance"] = SecondsSince(start);
+    if (!options_.joint_trajectory && options_.em_iterations > 0) {
+      // The trajectory from stage 1 again, at the refined calibration:
+      // on corridors the joint rounds bend the path worse than odometry
+      // (docs/results.md), so they only calibrate by default.
+      start = Clock::now();
+      joint_odometry_ = variables_.odometry;
+      std::copy(kNominalOdometry,
+                kNominalOdometry + kOdometrySize,
+                variables_.odometry.begin());
+      SubmapSlam();
+      stage_seconds_["submap_slam_final"] = SecondsSince(start);
+    }
     return MakeResult();
   }
 
@@ -863,10 +876,14 @@ class StripeSmoother {
         {"mode", Refining() ? "refine" : "fixed"},
         {"range_model", options_.range_model},
         {"constrained_by_data", constrained},
-        {"odometry_scale", variables_.odometry[0]},
-        {"heading_drift_rad_per_m", variables_.odometry[1]},
-        {"yaw_gain_correction", variables_.odometry[2]},
-        {"lateral_drift_m_per_m", variables_.odometry[3]}};
+        {"odometry_scale", joint_odometry_[0]},
+        {"heading_drift_rad_per_m", joint_odometry_[1]},
+        {"yaw_gain_correction", joint_odometry_[2]},
+        {"lateral_drift_m_per_m", joint_odometry_[3]},
+        {"trajectory_from",
+         options_.joint_trajectory || options_.em_iterations == 0
+             ? (options_.em_iterations == 0 ? "submap SLAM" : "joint rounds")
+             : "submap SLAM at the refined calibration"}};
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
@@ -893,6 +910,8 @@ class StripeSmoother {
   std::vector<StripeObservation> observations_;
   std::vector<bool> in_problem_;
   std::vector<bool> floor_;  // floor hits (free space, metric anchor)
+  // The odometry block the joint rounds estimated (reported).
+  std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
   int floor_search_candidates_ = 0, floor_search_inliers_ = 0;
   nlohmann::json slam_report_;
   std::vector<SE2d> anchor_from_frame_;
