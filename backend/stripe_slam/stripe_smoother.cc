@@ -170,7 +170,7 @@ class StripeSmoother {
     Progress progress("front end", run_.frames.size());
     StripeDetections detections;
     for (size_t i = 0; i < run_.frames.size(); ++i) {
-      progress.Update(i);
+      progress.Update(i + 1);  // frames started
       std::string why;
       const auto image = LoadFrameImage(run_, i, &why);
       if (image && (image->cols != run_.camera.camera.width ||
@@ -405,7 +405,7 @@ class StripeSmoother {
     const int rounds = options_.em_iterations;
     Progress progress("smoothing", rounds);
     for (int round = 0; round < rounds; ++round) {
-      progress.Update(round);
+      progress.Update(round + 1);  // rounds started
       const double w =
           rounds > 1 ? static_cast<double>(round) / (rounds - 1) : 1.0;
       AssociationOptions association;
