@@ -271,40 +271,25 @@ void Pipeline::Optimize(bool final_pass, nlohmann::json* report) {
                                               &poses_);
   if (!final_pass) return;
   (*report)["initial_cost"] = solve.initial_cost;
-  // Rejection pass: drop loop closures the solution disagrees with, resolve.
-  int rejected = 0;
+  // Rejection pass: drop loop closures the solution disagrees with, then
+  // solve again without the robust loss: every survivor is an inlier.
   for (size_t e = 0; e < edges_.size(); ++e) {
     if (edges_[e].loop_closure && active_[e] &&
         EdgeChi2(edges_[e], poses_) > options_.rejection_chi2) {
       active_[e] = false;
       edge_kinds_[e] = "rejected_loop_closure";
-      ++rejected;
     }
   }
-  if (rejected > 0) {
-    const double initial_cost = solve.initial_cost;
-    const int iterations = solve.iterations;
-    solve = SolveLaserPoseGraph(edges_,
-                                active_,
-                                0.0,
-                                options_.max_iterations,
-                                options_.num_threads,
-                                &poses_);
-    solve.initial_cost = initial_cost;
-    solve.iterations += iterations;
-  } else {
-    // Final solve without the robust loss: every survivor is an inlier.
-    const double initial_cost = solve.initial_cost;
-    const int iterations = solve.iterations;
-    solve = SolveLaserPoseGraph(edges_,
-                                active_,
-                                0.0,
-                                options_.max_iterations,
-                                options_.num_threads,
-                                &poses_);
-    solve.initial_cost = initial_cost;
-    solve.iterations += iterations;
-  }
+  const double initial_cost = solve.initial_cost;
+  const int iterations = solve.iterations;
+  solve = SolveLaserPoseGraph(edges_,
+                              active_,
+                              0.0,
+                              options_.max_iterations,
+                              options_.num_threads,
+                              &poses_);
+  solve.initial_cost = initial_cost;
+  solve.iterations += iterations;
   (*report)["final_cost"] = solve.final_cost;
   (*report)["solver_iterations"] = solve.iterations;
   (*report)["termination"] = solve.termination;

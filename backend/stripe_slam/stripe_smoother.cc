@@ -129,7 +129,6 @@ class StripeSmoother {
       // on corridors the joint rounds bend the path worse than odometry
       // (docs/results.md), so they only calibrate by default.
       start = Clock::now();
-      joint_odometry_ = variables_.odometry;
       std::copy(kNominalOdometry,
                 kNominalOdometry + kOdometrySize,
                 variables_.odometry.begin());
@@ -310,9 +309,9 @@ class StripeSmoother {
   }
 
   // Stage 1: the submaps as 2D scans through the laser SLAM core
-  // (sequential matching, verified loop closures, robust pose graph) at
-  // the current calibration; gives the poses the joint problem starts from
-  // and its loop closures.
+  // (odometry between submaps, verified loop closures, robust pose graph)
+  // at the current calibration; gives the poses the joint problem starts
+  // from and its loop closures.
   void SubmapSlam() {
     std::vector<SlamScan> scans(submaps_.size());
     for (size_t k = 0; k < submaps_.size(); ++k) {
@@ -386,19 +385,38 @@ class StripeSmoother {
                                   &in_base)) {
         continue;
       }
-      Eigen::Vector2d in_world;
-      ObservationPointInWorld(geometry_,
-                              obs,
-                              variables_.poses[obs.submap].data(),
-                              variables_.laser.data(),
-                              variables_.mount.data(),
-                              variables_.ground.data(),
-                              variables_.odometry.data(),
-                              &in_world);
-      (*points)[i] = in_world;
+      (*points)[i] = BaseToWorld(obs,
+                                 variables_.poses[obs.submap].data(),
+                                 variables_.odometry.data(),
+                                 Eigen::Vector2d(in_base.head<2>()));
       (*valid)[i] = true;
       (*heights)[i] = in_base.z();
     }
+  }
+
+  // One E-step: the problem's points (every column_stride-th) projected at
+  // the current estimate, split into floor hits (returned in `floor`) and
+  // wall points, the wall points associated within `radius_m`.
+  std::vector<PointAssociation> AssociateAtCurrentEstimate(
+      double radius_m, std::vector<bool>* floor) const {
+    std::vector<Eigen::Vector2d> points;
+    std::vector<bool> valid;
+    std::vector<double> heights;
+    ProjectAll(&points, &valid, &heights);
+    std::vector<bool> wall(observations_.size(), false);
+    floor->assign(observations_.size(), false);
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      if (!valid[i] || !in_problem_[i]) continue;
+      const bool is_floor = std::abs(heights[i]) < options_.floor_height_m;
+      (*floor)[i] = is_floor;
+      wall[i] = !is_floor;
+    }
+    AssociationOptions association;
+    association.radius_m = radius_m;
+    association.normal_radius_m = options_.normal_radius_m;
+    association.min_pan_separation_rad = options_.min_pan_separation_rad;
+    association.model_sigma_m = options_.model_sigma_m;
+    return AssociatePoints(observations_, points, wall, association);
   }
 
   void Optimize() {
@@ -408,27 +426,12 @@ class StripeSmoother {
       progress.Update(round + 1);  // rounds started
       const double w =
           rounds > 1 ? static_cast<double>(round) / (rounds - 1) : 1.0;
-      AssociationOptions association;
-      association.radius_m = (1 - w) * options_.association_radius_start_m +
-                             w * options_.association_radius_end_m;
-      association.normal_radius_m = options_.normal_radius_m;
-      association.min_pan_separation_rad = options_.min_pan_separation_rad;
-      association.model_sigma_m = options_.model_sigma_m;
-
-      std::vector<Eigen::Vector2d> points;
-      std::vector<bool> valid;
-      std::vector<double> heights;
-      ProjectAll(&points, &valid, &heights);
-      std::vector<bool> wall(observations_.size(), false);
-      std::vector<bool> floor(observations_.size(), false);
-      for (size_t i = 0; i < observations_.size(); ++i) {
-        if (!valid[i]) continue;
-        const bool is_floor = std::abs(heights[i]) < options_.floor_height_m;
-        floor[i] = is_floor && in_problem_[i];
-        wall[i] = !is_floor && in_problem_[i];
-      }
+      std::vector<bool> floor;
       const std::vector<PointAssociation> associations =
-          AssociatePoints(observations_, points, wall, association);
+          AssociateAtCurrentEstimate(
+              (1 - w) * options_.association_radius_start_m +
+                  w * options_.association_radius_end_m,
+              &floor);
       SolveRound(associations, floor);
       last_associations_ = associations.size();
       last_floor_hits_ = std::count(floor.begin(), floor.end(), true);
@@ -510,46 +513,13 @@ class StripeSmoother {
   // offset and the odometry scale together would shrink every point
   // residual, and the many point residuals would outvote the priors.
   void BoundToPriors(ceres::Problem* problem) {
-    const StripeSmoothingOptions& o = options_;
-    const auto bound =
-        [&](double* block, const double* mean, int i, double sigma) {
-          problem->SetParameterLowerBound(block, i, mean[i] - 3 * sigma);
-          problem->SetParameterUpperBound(block, i, mean[i] + 3 * sigma);
-        };
-    for (int i = 0; i < 2; ++i)
-      bound(variables_.laser.data(),
-            prior_.laser.data(),
-            i,
-            o.prior_plane_tilt_rad);
-    bound(variables_.laser.data(),
-          prior_.laser.data(),
-          2,
-          o.prior_plane_offset_m);
-    for (int i = 0; i < 3; ++i)
-      bound(variables_.mount.data(),
-            prior_.mount.data(),
-            i,
-            o.prior_mount_rotation_rad);
-    bound(variables_.ground.data(),
-          prior_.ground.data(),
-          0,
-          o.prior_ground_height_m);
-    for (int i = 1; i < 3; ++i)
-      bound(variables_.ground.data(),
-            prior_.ground.data(),
-            i,
-            o.prior_ground_angle_rad);
-    const double odometry_mean[kOdometrySize] = {1.0, 0.0, 0.0, 0.0};
-    bound(variables_.odometry.data(), odometry_mean, 0, o.prior_odometry_scale);
-    bound(variables_.odometry.data(),
-          odometry_mean,
-          3,
-          o.prior_lateral_drift_m_per_m);
-    bound(variables_.odometry.data(),
-          odometry_mean,
-          1,
-          o.prior_heading_drift_rad_per_m);
-    bound(variables_.odometry.data(), odometry_mean, 2, o.prior_yaw_gain);
+    for (const PriorBlock& prior : PriorBlocks()) {
+      for (int i = 0; i < prior.bounded; ++i) {
+        const double width = 3 * prior.sigmas[i];
+        problem->SetParameterLowerBound(prior.block, i, prior.mean[i] - width);
+        problem->SetParameterUpperBound(prior.block, i, prior.mean[i] + width);
+      }
+    }
   }
 
   // The point-to-line residuals of `associations` and a floor-hit residual
@@ -613,45 +583,62 @@ class StripeSmoother {
     }
   }
 
+  // The Gaussian prior of every calibration and odometry block: its mean,
+  // its per-coordinate sigmas from the options, and how many leading
+  // coordinates BoundToPriors bounds (not the mount translation).
+  struct PriorBlock {
+    double* block;
+    const double* mean;
+    std::vector<double> sigmas;
+    int bounded;
+  };
+
+  std::vector<PriorBlock> PriorBlocks() {
+    const StripeSmoothingOptions& o = options_;
+    return {
+        {variables_.laser.data(),
+         prior_.laser.data(),
+         {o.prior_plane_tilt_rad,
+          o.prior_plane_tilt_rad,
+          o.prior_plane_offset_m},
+         3},
+        {variables_.mount.data(),
+         prior_.mount.data(),
+         {o.prior_mount_rotation_rad,
+          o.prior_mount_rotation_rad,
+          o.prior_mount_rotation_rad,
+          o.prior_mount_translation_m,
+          o.prior_mount_translation_m,
+          o.prior_mount_translation_m},
+         3},
+        {variables_.ground.data(),
+         prior_.ground.data(),
+         {o.prior_ground_height_m,
+          o.prior_ground_angle_rad,
+          o.prior_ground_angle_rad},
+         3},
+        {variables_.odometry.data(),
+         kNominalOdometry,
+         {o.prior_odometry_scale,
+          o.prior_heading_drift_rad_per_m,
+          o.prior_yaw_gain,
+          o.prior_lateral_drift_m_per_m},
+         kOdometrySize},
+    };
+  }
+
   void AddPriors(ceres::Problem* problem) {
-    const auto add_prior = [&](double* block,
-                               const double* mean,
-                               const std::vector<double>& sigmas) {
-      const int n = static_cast<int>(sigmas.size());
+    for (const PriorBlock& prior : PriorBlocks()) {
+      const int n = static_cast<int>(prior.sigmas.size());
       Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
       Eigen::VectorXd b(n);
       for (int i = 0; i < n; ++i) {
-        a(i, i) = 1.0 / sigmas[i];
-        b(i) = mean[i];
+        a(i, i) = 1.0 / prior.sigmas[i];
+        b(i) = prior.mean[i];
       }
-      problem->AddResidualBlock(new ceres::NormalPrior(a, b), nullptr, block);
-    };
-    const StripeSmoothingOptions& o = options_;
-    add_prior(variables_.laser.data(),
-              prior_.laser.data(),
-              {o.prior_plane_tilt_rad,
-               o.prior_plane_tilt_rad,
-               o.prior_plane_offset_m});
-    add_prior(variables_.mount.data(),
-              prior_.mount.data(),
-              {o.prior_mount_rotation_rad,
-               o.prior_mount_rotation_rad,
-               o.prior_mount_rotation_rad,
-               o.prior_mount_translation_m,
-               o.prior_mount_translation_m,
-               o.prior_mount_translation_m});
-    add_prior(variables_.ground.data(),
-              prior_.ground.data(),
-              {o.prior_ground_height_m,
-               o.prior_ground_angle_rad,
-               o.prior_ground_angle_rad});
-    const double odometry_mean[kOdometrySize] = {1.0, 0.0, 0.0, 0.0};
-    add_prior(variables_.odometry.data(),
-              odometry_mean,
-              {o.prior_odometry_scale,
-               o.prior_heading_drift_rad_per_m,
-               o.prior_yaw_gain,
-               o.prior_lateral_drift_m_per_m});
+      problem->AddResidualBlock(
+          new ceres::NormalPrior(a, b), nullptr, prior.block);
+    }
   }
 
   // Standard deviations of the calibration from the final problem (the
@@ -659,24 +646,10 @@ class StripeSmoother {
   // when its posterior sigma is well below its prior sigma.
   void ComputeCovariance() {
     if (!Refining()) return;
-    std::vector<Eigen::Vector2d> points;
-    std::vector<bool> valid;
-    std::vector<double> heights;
-    ProjectAll(&points, &valid, &heights);
     // Rebuild the last round's problem for its Hessian.
-    std::vector<bool> wall(observations_.size(), false),
-        floor(observations_.size(), false);
-    for (size_t i = 0; i < observations_.size(); ++i) {
-      if (!valid[i] || !in_problem_[i]) continue;
-      (std::abs(heights[i]) < options_.floor_height_m ? floor : wall)[i] = true;
-    }
-    AssociationOptions association;
-    association.radius_m = options_.association_radius_end_m;
-    association.normal_radius_m = options_.normal_radius_m;
-    association.min_pan_separation_rad = options_.min_pan_separation_rad;
-    association.model_sigma_m = options_.model_sigma_m;
-    const auto associations =
-        AssociatePoints(observations_, points, wall, association);
+    std::vector<bool> floor;
+    const std::vector<PointAssociation> associations =
+        AssociateAtCurrentEstimate(options_.association_radius_end_m, &floor);
 
     ceres::Problem problem;
     double* laser = variables_.laser.data();
