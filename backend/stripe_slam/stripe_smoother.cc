@@ -63,13 +63,6 @@ struct Variables {
   std::array<double, kOdometrySize> odometry{1.0, 0.0, 0.0, 0.0};
 };
 
-struct LoopClosure {
-  int a = 0, b = 0;  // submaps, a older
-  SE2d a_from_b;
-  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
-  double score = 0;
-};
-
 SE2d PoseOf(const std::array<double, 3>& p) { return SE2d(p[0], p[1], p[2]); }
 
 Eigen::Matrix3d UpperSqrtInformation(const Eigen::Matrix3d& information) {
@@ -327,14 +320,7 @@ class StripeSmoother {
       if (floor_[i]) continue;
       const StripeObservation& obs = observations_[i];
       Eigen::Vector3d in_base;
-      if (!ObservationPointInBase(geometry_,
-                                  obs,
-                                  variables_.laser.data(),
-                                  variables_.mount.data(),
-                                  variables_.ground.data(),
-                                  &in_base)) {
-        continue;
-      }
+      if (!PointInBase(obs, &in_base)) continue;
       points[obs.submap].push_back(
           {obs.anchor_from_frame * Eigen::Vector2d(in_base.head<2>()), 1.0});
     }
@@ -355,15 +341,20 @@ class StripeSmoother {
     }
     loop_closures_.clear();
     for (const PoseGraphEdge& edge : result.graph.edges) {
-      if (!edge.loop_closure) continue;
-      LoopClosure closure;
-      closure.a = edge.from;
-      closure.b = edge.to;
-      closure.a_from_b = edge.measurement;
-      closure.information = edge.information;
-      loop_closures_.push_back(closure);
+      if (edge.loop_closure) loop_closures_.push_back(edge);
     }
     slam_report_ = result.report;
+  }
+
+  // The observation's point in base at the current calibration; false
+  // where its ray misses the plane.
+  bool PointInBase(const StripeObservation& obs, Eigen::Vector3d* p) const {
+    return ObservationPointInBase(geometry_,
+                                  obs,
+                                  variables_.laser.data(),
+                                  variables_.mount.data(),
+                                  variables_.ground.data(),
+                                  p);
   }
 
   // Points of every observation in world at the current variables; false
@@ -377,14 +368,7 @@ class StripeSmoother {
     for (size_t i = 0; i < observations_.size(); ++i) {
       const StripeObservation& obs = observations_[i];
       Eigen::Vector3d in_base;
-      if (!ObservationPointInBase(geometry_,
-                                  obs,
-                                  variables_.laser.data(),
-                                  variables_.mount.data(),
-                                  variables_.ground.data(),
-                                  &in_base)) {
-        continue;
-      }
+      if (!PointInBase(obs, &in_base)) continue;
       (*points)[i] = BaseToWorld(obs,
                                  variables_.poses[obs.submap].data(),
                                  variables_.odometry.data(),
@@ -473,13 +457,13 @@ class StripeSmoother {
     }
     // Loop closures: robust.
     ceres::CauchyLoss loop_loss(1.0);
-    for (const LoopClosure& closure : loop_closures_) {
+    for (const PoseGraphEdge& closure : loop_closures_) {
       problem.AddResidualBlock(
           RelativePoseResidual::Create(
-              closure.a_from_b, UpperSqrtInformation(closure.information)),
+              closure.measurement, UpperSqrtInformation(closure.information)),
           &loop_loss,
-          variables_.poses[closure.a].data(),
-          variables_.poses[closure.b].data());
+          variables_.poses[closure.from].data(),
+          variables_.poses[closure.to].data());
     }
     // Point-to-line associations and floor hits: robust.
     ceres::CauchyLoss point_loss(options_.robust_scale);
@@ -538,7 +522,7 @@ class StripeSmoother {
     // scale factor (stripe_residuals.h).
     const auto range_of = [&](const StripeObservation& obs) {
       Eigen::Vector3d p;
-      ObservationPointInBase(geometry_, obs, laser, mount, ground, &p);
+      PointInBase(obs, &p);
       return std::max(p.head<2>().norm(), 0.05);
     };
     for (const PointAssociation& a : associations) {
@@ -784,14 +768,7 @@ class StripeSmoother {
       scan.sensor_in_base = base_from_camera.translation.head<2>();
       for (int o : frames_[f].observations) {
         Eigen::Vector3d p;
-        if (!ObservationPointInBase(geometry_,
-                                    observations_[o],
-                                    variables_.laser.data(),
-                                    variables_.mount.data(),
-                                    variables_.ground.data(),
-                                    &p)) {
-          continue;
-        }
+        if (!PointInBase(observations_[o], &p)) continue;
         scan.points_in_base.push_back(p.cast<float>());
         AddStripePoint(p, StripeMapPointOptions(), &scan);
       }
@@ -813,15 +790,8 @@ class StripeSmoother {
               .inverse();
       result.graph.edges.push_back(edge);
     }
-    for (const LoopClosure& closure : loop_closures_) {
-      PoseGraphEdge edge;
-      edge.from = closure.a;
-      edge.to = closure.b;
-      edge.measurement = closure.a_from_b;
-      edge.information = closure.information;
-      edge.loop_closure = true;
-      result.graph.edges.push_back(edge);
-    }
+    result.graph.edges.insert(
+        result.graph.edges.end(), loop_closures_.begin(), loop_closures_.end());
     std::vector<std::string> constrained;
     result.calibration_yaml = CalibrationYaml(&constrained);
 
@@ -892,7 +862,7 @@ class StripeSmoother {
   std::vector<RelativeMotion> odometry_steps_;
   Variables variables_;
   std::vector<std::array<double, 3>> initial_poses_;
-  std::vector<LoopClosure> loop_closures_;
+  std::vector<PoseGraphEdge> loop_closures_;  // from stage 1, between submaps
   std::optional<Eigen::Vector3d> laser_std_, ground_std_;
   std::optional<Eigen::Matrix<double, 6, 1>> mount_std_;
 
