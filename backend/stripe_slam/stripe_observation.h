@@ -78,27 +78,4 @@ Eigen::Matrix<T, 2, 1> BaseToWorld(const StripeObservation& obs,
   return anchor * (anchor_from_frame * xy_in_base);
 }
 
-// The observation's point in `world` under the calibration.
-template <typename T>
-bool ObservationPointInWorld(const StripeGeometry& geometry,
-                             const StripeObservation& obs,
-                             const T* world_from_anchor,
-                             const T* laser_delta,
-                             const T* mount,
-                             const T* ground_bias,
-                             const T* odometry,
-                             Eigen::Matrix<T, 2, 1>* point_in_world) {
-  Eigen::Matrix<T, 3, 1> point_in_base;
-  if (!ObservationPointInBase(
-          geometry, obs, laser_delta, mount, ground_bias, &point_in_base)) {
-    return false;
-  }
-  *point_in_world =
-      BaseToWorld(obs,
-                  world_from_anchor,
-                  odometry,
-                  Eigen::Matrix<T, 2, 1>(point_in_base.template head<2>()));
-  return true;
-}
-
 }  // namespace stripeslam
