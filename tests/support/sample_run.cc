@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
+#include <unistd.h>
 
 namespace stripeslam::testing {
 
@@ -73,8 +74,11 @@ std::string WriteSampleRun(const std::string& folder, int num_frames) {
 }
 
 std::string TemporaryFolder(const std::string& name) {
+  // One folder per process: ctest runs the tests of one binary in
+  // parallel processes, and a shared name let one test wipe another's files.
   const auto path =
-      std::filesystem::temp_directory_path() / ("stripeslam-test-" + name);
+      std::filesystem::temp_directory_path() /
+      ("stripeslam-test-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(path);
   std::filesystem::create_directories(path);
   return path.string();

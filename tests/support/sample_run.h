@@ -15,7 +15,8 @@ RecordedRun MakeSampleRun(int num_frames = 5);
 // folder. Used by tests that corrupt one file and expect a clear error.
 std::string WriteSampleRun(const std::string& folder, int num_frames = 5);
 
-// A fresh, empty temporary folder for one test (removed first if present).
+// A fresh, empty temporary folder for one test (removed first if present),
+// named per process so tests running in parallel never share one.
 std::string TemporaryFolder(const std::string& name);
 
 }  // namespace stripeslam::testing
