@@ -4,10 +4,12 @@
 #include "calibration/plane_fit.h"
 #include "frontend/io/input_error.h"
 
+#include <Eigen/QR>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -59,6 +61,54 @@ std::optional<Eigen::Vector3d> OnBoard(const PinholeCamera& camera,
   return Eigen::Vector3d(depth * *ray);
 }
 
+// The stripe's centre line in the image as a quadratic along the search
+// axis (it is a conic through the distortion, close to a parabola over a
+// board): value along `axis` as a function of the other coordinate.
+struct StripeCurve {
+  Eigen::Vector3d coefficients = Eigen::Vector3d::Zero();
+  Eigen::Vector2d axis = Eigen::Vector2d(0, 1);
+  bool valid = false;
+
+  static StripeCurve Fit(const std::vector<Eigen::Vector2d>& pixels,
+                         const Eigen::Vector2d& axis) {
+    StripeCurve curve;
+    curve.axis = axis;
+    if (pixels.size() < 6) return curve;
+    const Eigen::Vector2d along(axis.y(), axis.x());
+    Eigen::MatrixXd a(pixels.size(), 3);
+    Eigen::VectorXd b(pixels.size());
+    for (size_t k = 0; k < pixels.size(); ++k) {
+      const double t = pixels[k].dot(along);
+      a.row(k) << 1, t, t * t;
+      b(k) = pixels[k].dot(axis);
+    }
+    curve.coefficients = a.colPivHouseholderQr().solve(b);
+    curve.valid = curve.coefficients.allFinite();
+    return curve;
+  }
+  // Distance of a pixel from the curve along the search axis.
+  double Offset(const Eigen::Vector2d& pixel) const {
+    const Eigen::Vector2d along(axis.y(), axis.x());
+    const double t = pixel.dot(along);
+    return std::abs(pixel.dot(axis) - (coefficients(0) + coefficients(1) * t +
+                                       coefficients(2) * t * t));
+  }
+};
+
+// Smallest spacing of neighbouring corners in the image [px].
+double CornerSpacing(const std::vector<cv::Point2f>& corners,
+                     const BoardTarget& board) {
+  double spacing = 1e9;
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c + 1 < board.cols; ++c) {
+      const cv::Point2f d =
+          corners[r * board.cols + c + 1] - corners[r * board.cols + c];
+      spacing = std::min(spacing, static_cast<double>(std::hypot(d.x, d.y)));
+    }
+  }
+  return spacing;
+}
+
 std::string TooFew(int with_board, int with_stripe, int needed) {
   return "too few views with both the board and the stripe (" +
          std::to_string(with_stripe) + " of " + std::to_string(with_board) +
@@ -69,7 +119,7 @@ std::string TooFew(int with_board, int with_stripe, int needed) {
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> StripePixelsOnBoard(
+std::vector<StripePixel> StripePixelsOnBoard(
     const cv::Mat& image,
     const PinholeCamera& camera,
     const BoardTarget& board,
@@ -97,11 +147,7 @@ std::vector<Eigen::Vector2d> StripePixelsOnBoard(
   }
   cv::Mat mask = cv::Mat::zeros(image.size(), CV_8U);
   cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{polygon}, 255);
-  std::vector<Eigen::Vector2d> pixels;
-  for (const StripePixel& p : FindStripePixels(image, color, mask)) {
-    pixels.push_back(p.pixel);
-  }
-  return pixels;
+  return FindStripePixels(image, color, mask);
 }
 
 LaserCalibration CalibrateLaserFromViews(std::vector<LaserView> views,
@@ -178,16 +224,43 @@ LaserCalibration CalibrateLaserFromViews(std::vector<LaserView> views,
     view.inliers = static_cast<int>(inliers[i].size());
     LaserRefinementView r;
     r.cam_from_board = view.cam_from_board;
+    // The corner refinement's half window (FindBoard: a third of the
+    // spacing) plus the stripe's reach (3 sigma of its profile).
+    const StripeCurve stripe =
+        options.drop_corners_under_stripe
+            ? StripeCurve::Fit(view.stripe_pixels, view.stripe_search_axis)
+            : StripeCurve();
+    const double clearance_px =
+        std::clamp(CornerSpacing(view.corners, options.board) / 3, 2.0, 11.0) +
+        3.0 * std::max(1.0, view.stripe_width_px);
     for (size_t k = 0; k < object.size(); ++k) {
+      const Eigen::Vector2d pixel(view.corners[k].x, view.corners[k].y);
+      if (stripe.valid && stripe.Offset(pixel) < clearance_px) continue;
       r.corners_in_board.emplace_back(object[k].x, object[k].y, object[k].z);
-      r.corner_pixels.emplace_back(view.corners[k].x, view.corners[k].y);
+      r.corner_pixels.push_back(pixel);
     }
-    for (int k : inliers[i]) r.stripe_pixels.push_back(view.stripe_pixels[k]);
+    // Keep the board pose determined: too few corners left -> all of them.
+    if (r.corner_pixels.size() < object.size() / 3) {
+      r.corners_in_board.clear();
+      r.corner_pixels.clear();
+      for (size_t k = 0; k < object.size(); ++k) {
+        r.corners_in_board.emplace_back(object[k].x, object[k].y, object[k].z);
+        r.corner_pixels.emplace_back(view.corners[k].x, view.corners[k].y);
+      }
+    }
+    r.search_axis = view.stripe_search_axis;
+    for (int k : inliers[i]) {
+      r.stripe_pixels.push_back(view.stripe_pixels[k]);
+      r.stripe_std_px.push_back(view.stripe_std_px.size() ==
+                                        view.stripe_pixels.size()
+                                    ? view.stripe_std_px[k]
+                                    : 0.1);
+    }
     refine.push_back(std::move(r));
     refine_view.push_back(static_cast<int>(i));
   }
-  const LaserRefinementResult refined =
-      RefineLaserPlane(camera, fit.plane, &refine);
+  const LaserRefinementResult refined = RefineLaserPlane(
+      camera, fit.plane, &refine, options.weight_stripe_pixels);
   if (!refined.std) {
     throw InputError(source,
                      0,
@@ -244,8 +317,19 @@ LaserCalibration CalibrateLaserFromImages(
       view.board_found = true;
       ++found;
       view.corners = std::move(*corners);
-      view.stripe_pixels = StripePixelsOnBoard(
-          image, camera, options.board, view.corners, options.color);
+      std::vector<double> widths;
+      for (const StripePixel& p : StripePixelsOnBoard(
+               image, camera, options.board, view.corners, options.color)) {
+        view.stripe_pixels.push_back(p.pixel);
+        view.stripe_std_px.push_back(p.centre_std_px);
+        view.stripe_search_axis = p.search_axis;
+        widths.push_back(p.width_px);
+      }
+      if (!widths.empty()) {
+        std::nth_element(
+            widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+        view.stripe_width_px = widths[widths.size() / 2];
+      }
     }
     views.push_back(std::move(view));
   }

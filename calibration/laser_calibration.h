@@ -22,6 +22,13 @@ struct LaserCalibrationOptions {
   int min_stripe_pixels = 10;  // per view, else "no stripe"
   double ransac_threshold_m = 0.001;
   double min_spread_m = 0.003;  // across the stripe lines
+  // Stripe pixels weighted by their profile fit's centre std in the joint
+  // refinement (else all alike).
+  bool weight_stripe_pixels = true;
+  // Corners this close to the stripe (in corner-refinement windows plus
+  // the stripe's width) are left out of the joint refinement: the laser's
+  // light across a corner pulls its subpixel position.
+  bool drop_corners_under_stripe = true;
 };
 
 struct LaserView {
@@ -30,6 +37,11 @@ struct LaserView {
   bool used = false;
   std::vector<cv::Point2f> corners;
   std::vector<Eigen::Vector2d> stripe_pixels;
+  // Per stripe pixel, its centre's std along the search axis (empty: the
+  // same for all), and that axis ((0, 1) columns, (1, 0) rows).
+  std::vector<double> stripe_std_px;
+  Eigen::Vector2d stripe_search_axis = Eigen::Vector2d(0, 1);
+  double stripe_width_px = 1;  // median Gaussian sigma across the stripe
   Rigid3d cam_from_board;
   int inliers = 0;
 };
@@ -63,7 +75,7 @@ LaserCalibration CalibrateLaserFromImages(
 
 // The stripe pixels of one image on the found board (exposed for tests
 // and overlays).
-std::vector<Eigen::Vector2d> StripePixelsOnBoard(
+std::vector<StripePixel> StripePixelsOnBoard(
     const cv::Mat& image,
     const PinholeCamera& camera,
     const BoardTarget& board,

@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace stripeslam {
@@ -63,18 +64,25 @@ struct CornerResidual {
 // meets the board; P0 = X_B - (n_L . X_B + d_L) / |m|^2 m, with
 // m = n_L - (n_L . n_B) n_B, is the nearest point of the board on the
 // laser plane (on the line L = laser ∩ board); P1 = P0 + 1 cm along L.
-//   r = ((u_observed - project(P0)) x unit(project(P1) - project(P0))) / sigma
-// the signed image distance of the pixel from the projected line.
+// With l = unit(project(P1) - project(P0)), its normal n = (l_y, -l_x) and
+// e the image axis the stripe centre was measured along (its column or
+// row), the signed distance of the pixel from the projected line over that
+// distance's std: a centre error along e of std sigma moves the pixel
+// across the line by sigma |n . e| (and along the line, which costs
+// nothing):
+//   r = ((u_observed - project(P0)) . n) / (sigma |n . e|)
 struct StripeResidual {
   StripeResidual(const PinholeCamera& camera,
                  const LaserPlaneParameterization& plane,
                  const Eigen::Vector2d& pixel,
                  const Eigen::Vector3d& ray,
+                 const Eigen::Vector2d& search_axis,
                  double sigma_px)
       : camera_(camera),
         plane_(plane),
         pixel_(pixel),
         ray_(ray),
+        axis_(search_axis),
         sigma_(sigma_px) {}
 
   template <typename T>
@@ -105,7 +113,13 @@ struct StripeResidual {
     if (!(length > T(1e-9))) return false;
     line /= length;
     const Eigen::Matrix<T, 2, 1> offset = pixel_.cast<T>() - u0;
-    residual[0] = (offset(0) * line(1) - offset(1) * line(0)) / T(sigma_);
+    // Cross-sections are never more than 45 degrees off the stripe's
+    // normal: |n . e| >= 0.7 (floored for a line that moved far).
+    const T across =
+        ceres::abs(line(1) * T(axis_.x()) - line(0) * T(axis_.y()));
+    const T scale = across > T(0.5) ? across : T(0.5);
+    residual[0] =
+        (offset(0) * line(1) - offset(1) * line(0)) / (T(sigma_) * scale);
     return true;
   }
 
@@ -113,9 +127,10 @@ struct StripeResidual {
                                      const LaserPlaneParameterization& plane,
                                      const Eigen::Vector2d& pixel,
                                      const Eigen::Vector3d& ray,
+                                     const Eigen::Vector2d& search_axis,
                                      double sigma_px) {
     return new ceres::AutoDiffCostFunction<StripeResidual, 1, 6, 3>(
-        new StripeResidual(camera, plane, pixel, ray, sigma_px));
+        new StripeResidual(camera, plane, pixel, ray, search_axis, sigma_px));
   }
 
  private:
@@ -123,11 +138,12 @@ struct StripeResidual {
   LaserPlaneParameterization plane_;
   Eigen::Vector2d pixel_;
   Eigen::Vector3d ray_;
+  Eigen::Vector2d axis_;
   double sigma_;
 };
 
 struct Solved {
-  double corner_rms = 0, stripe_rms = 0;
+  double corner_rms = 0, stripe_rms = 0, stripe_normalised_rms = 1;
   bool converged = false;
   std::optional<Eigen::Matrix3d> covariance;
 };
@@ -138,10 +154,11 @@ Solved Solve(const PinholeCamera& camera,
              double* delta,
              const std::vector<LaserRefinementView>& views,
              double corner_sigma,
-             double stripe_sigma,
+             const std::vector<std::vector<double>>& stripe_sigmas,
              bool covariance) {
   ceres::Problem problem;
   std::vector<ceres::ResidualBlockId> corner_ids, stripe_ids;
+  std::vector<double> stripe_block_sigmas;
   for (size_t i = 0; i < views.size(); ++i) {
     double* pose = (*poses)[i].data();
     const LaserRefinementView& view = views[i];
@@ -154,15 +171,18 @@ Solved Solve(const PinholeCamera& camera,
           nullptr,
           pose));
     }
-    for (const Eigen::Vector2d& pixel : view.stripe_pixels) {
+    for (size_t k = 0; k < view.stripe_pixels.size(); ++k) {
+      const Eigen::Vector2d& pixel = view.stripe_pixels[k];
       const auto ray = camera.PixelRay(pixel);
       if (!ray) continue;
+      const double sigma = stripe_sigmas[i][k];
       stripe_ids.push_back(problem.AddResidualBlock(
           StripeResidual::Create(
-              camera, parameterization, pixel, *ray, stripe_sigma),
+              camera, parameterization, pixel, *ray, view.search_axis, sigma),
           new ceres::HuberLoss(3.0),
           pose,
           delta));
+      stripe_block_sigmas.push_back(sigma);
     }
   }
   ceres::Solver::Options options;
@@ -174,7 +194,10 @@ Solved Solve(const PinholeCamera& camera,
   ceres::Solve(options, &problem, &summary);
   Solved solved;
   solved.converged = summary.termination_type == ceres::CONVERGENCE;
-  auto rms = [&](const std::vector<ceres::ResidualBlockId>& ids, double sigma) {
+  // RMS of the residuals; `sigmas` per residual turns them back into
+  // pixels (empty: normalised).
+  auto rms = [&](const std::vector<ceres::ResidualBlockId>& ids,
+                 const std::vector<double>& sigmas) {
     if (ids.empty()) return 0.0;
     ceres::Problem::EvaluateOptions evaluate;
     evaluate.residual_blocks = ids;
@@ -182,12 +205,17 @@ Solved Solve(const PinholeCamera& camera,
     std::vector<double> residuals;
     problem.Evaluate(evaluate, nullptr, &residuals, nullptr, nullptr);
     double sum = 0;
-    for (double r : residuals) sum += r * r;
-    return sigma * std::sqrt(sum / residuals.size());
+    for (size_t k = 0; k < residuals.size(); ++k) {
+      const double r = residuals[k] * (sigmas.empty() ? 1.0 : sigmas[k]);
+      sum += r * r;
+    }
+    return std::sqrt(sum / residuals.size());
   };
-  // Corner residuals are 2D: the RMS per axis.
-  solved.corner_rms = rms(corner_ids, corner_sigma);
-  solved.stripe_rms = rms(stripe_ids, stripe_sigma);
+  // Corner residuals are 2D: the RMS per axis. Stripe residuals in pixels
+  // along the search axis, and normalised (the noise scale).
+  solved.corner_rms = corner_sigma * rms(corner_ids, {});
+  solved.stripe_rms = rms(stripe_ids, stripe_block_sigmas);
+  solved.stripe_normalised_rms = rms(stripe_ids, {});
   if (covariance) {
     ceres::Covariance::Options cov_options;
     // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's
@@ -209,10 +237,10 @@ Solved Solve(const PinholeCamera& camera,
 
 }  // namespace
 
-LaserRefinementResult RefineLaserPlane(
-    const PinholeCamera& camera,
-    const LaserPlaned& initial_plane,
-    std::vector<LaserRefinementView>* views) {
+LaserRefinementResult RefineLaserPlane(const PinholeCamera& camera,
+                                       const LaserPlaned& initial_plane,
+                                       std::vector<LaserRefinementView>* views,
+                                       bool weighted) {
   const LaserPlaneParameterization parameterization(initial_plane);
   std::vector<std::array<double, 6>> poses(views->size());
   for (size_t i = 0; i < views->size(); ++i) {
@@ -222,19 +250,48 @@ LaserRefinementResult RefineLaserPlane(
     for (int k = 0; k < 3; ++k) poses[i][3 + k] = pose.translation(k);
   }
   double delta[3] = {0, 0, 0};
+  // Relative stripe weights from the profile fits' centre std, kept
+  // within [0.5, 3] x their median (a fit's own std is optimistic for a
+  // few samples and blind to the pattern's edges).
+  std::vector<double> all;
+  for (const LaserRefinementView& view : *views) {
+    all.insert(all.end(), view.stripe_std_px.begin(), view.stripe_std_px.end());
+  }
+  double median = 0.1;
+  if (!all.empty()) {
+    std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
+    if (all[all.size() / 2] > 0) median = all[all.size() / 2];
+  }
+  std::vector<std::vector<double>> relative(views->size());
+  for (size_t i = 0; i < views->size(); ++i) {
+    const LaserRefinementView& view = (*views)[i];
+    for (size_t k = 0; k < view.stripe_pixels.size(); ++k) {
+      const double std_px =
+          k < view.stripe_std_px.size() ? view.stripe_std_px[k] : median;
+      relative[i].push_back(weighted ? std::clamp(std_px / median, 0.5, 3.0)
+                                     : 1.0);
+    }
+  }
+  auto scaled = [&](double sigma_px) {
+    std::vector<std::vector<double>> out = relative;
+    for (auto& view : out) {
+      for (double& s : view) s *= sigma_px;
+    }
+    return out;
+  };
   // First at nominal noise levels, then weighted by the noise the
   // residuals show, with the covariance.
-  const Solved first =
-      Solve(camera, parameterization, &poses, delta, *views, 0.2, 0.2, false);
+  const Solved first = Solve(
+      camera, parameterization, &poses, delta, *views, 0.2, scaled(0.2), false);
   const double corner_sigma = std::max(1e-3, first.corner_rms);
-  const double stripe_sigma = std::max(1e-3, first.stripe_rms);
+  const double stripe_scale = std::max(1e-3, 0.2 * first.stripe_normalised_rms);
   const Solved second = Solve(camera,
                               parameterization,
                               &poses,
                               delta,
                               *views,
                               corner_sigma,
-                              stripe_sigma,
+                              scaled(stripe_scale),
                               true);
 
   LaserRefinementResult result;

@@ -17,6 +17,10 @@ struct LaserRefinementView {
   std::vector<Eigen::Vector3d> corners_in_board;
   std::vector<Eigen::Vector2d> corner_pixels;
   std::vector<Eigen::Vector2d> stripe_pixels;  // inliers only
+  // Each stripe centre's std along the axis it was measured on (a column
+  // (0, 1) or a row (1, 0)): its relative weight in the refinement.
+  std::vector<double> stripe_std_px;
+  Eigen::Vector2d search_axis = Eigen::Vector2d(0, 1);
 };
 
 struct LaserRefinementResult {
@@ -35,9 +39,12 @@ struct LaserRefinementResult {
 // pixel's distance in the image from the projected line where the plane
 // meets its board. Pixel noise levels come from the residuals themselves
 // (a first solve at unit weights), then the plane's covariance from
-// ceres::Covariance. The views' poses are updated in place.
+// ceres::Covariance. `weighted`: stripe pixels weighted by their centre's
+// std (stripe_std_px), else all alike. The views' poses are updated in
+// place.
 LaserRefinementResult RefineLaserPlane(const PinholeCamera& camera,
                                        const LaserPlaned& initial_plane,
-                                       std::vector<LaserRefinementView>* views);
+                                       std::vector<LaserRefinementView>* views,
+                                       bool weighted = true);
 
 }  // namespace stripeslam

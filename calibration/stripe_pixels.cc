@@ -4,6 +4,7 @@
 #include "frontend/io/input_error.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,7 @@ namespace {
 
 struct ProfileFit {
   double centre = 0, sigma = 1, amplitude = 0, rms = 0;
+  double centre_std = 0;  // from the fit's covariance
 };
 
 // Least squares (Levenberg-Marquardt) of
@@ -24,7 +26,6 @@ struct ProfileFit {
 std::optional<ProfileFit> FitGaussianProfile(
     const std::vector<Eigen::Vector2d>& samples, bool clipped_core) {
   if (samples.size() < 5) return std::nullopt;
-  double lo_x = samples.front().x(), hi_x = samples.back().x();
   double lo_y = samples.front().y(), hi_y = samples.back().y();
   double top = -1, top_x = 0;
   for (const Eigen::Vector2d& s : samples) {
@@ -89,7 +90,20 @@ std::optional<ProfileFit> FitGaussianProfile(
     if (!improved) break;
   }
   if (!p.allFinite() || p(2) <= 0) return std::nullopt;
+  // Covariance of the four free parameters (b0, A, mu, s) at the solution,
+  // scaled by the residual variance.
+  Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+  for (const Eigen::Vector2d& s : samples) {
+    const double z = (s.x() - p(3)) / p(4);
+    const double g = std::exp(-0.5 * z * z);
+    const Eigen::Vector4d j(1, g, p(2) * g * z / p(4), p(2) * g * z * z / p(4));
+    jtj += j * j.transpose();
+  }
+  const double dof = std::max(1.0, static_cast<double>(samples.size()) - 4);
+  const Eigen::Matrix4d information_inverse = jtj.inverse();
   ProfileFit fit;
+  fit.centre_std = std::sqrt(std::max(0.0, information_inverse(2, 2)) *
+                             std::max(current / dof, 1.0));
   fit.centre = p(3);
   fit.sigma = p(4);
   fit.amplitude = p(2);
@@ -217,16 +231,48 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
       }
     }
     if (best < 0 || best_value < threshold) continue;
-    // The brightness peak near the colour peak (a saturated core is up to
-    // a stripe's half width from the strongest colour).
+    // The brightness peak near the colour peak: a saturated core has no
+    // colour, so the strongest colour sits on its flank, up to a stripe's
+    // half width away (several pixels in a sharp high-resolution photo).
+    // Climb the brightness (3-sample mean against noise) from the colour
+    // peak within the window; on a clipped plateau take its middle.
+    auto smooth = [&](int i) {
+      return (brightness(line, i - 1) + brightness(line, i) +
+              brightness(line, i + 1)) /
+             3;
+    };
     int peak = -1;
     double peak_value = -1;
-    for (int i = best - 2; i <= best + 2; ++i) {
-      if (i < 1 || i >= length - 1 || !inside(line, i)) continue;
-      if (brightness(line, i) > peak_value) {
-        peak_value = brightness(line, i);
-        peak = i;
+    if (best >= 1 && best < length - 1) {
+      peak = best;
+      for (int step = 0; step < half_window; ++step) {
+        const int left = peak - 1, right = peak + 1;
+        const bool left_ok = left >= 1 && inside(line, left);
+        const bool right_ok = right < length - 1 && inside(line, right);
+        const double here = smooth(peak);
+        const double l = left_ok ? smooth(left) : -1;
+        const double r = right_ok ? smooth(right) : -1;
+        if (l > here && l >= r) {
+          peak = left;
+        } else if (r > here) {
+          peak = right;
+        } else {
+          break;
+        }
       }
+      // The middle of a flat (clipped) top.
+      int lo = peak, hi = peak;
+      const double top = brightness(line, peak);
+      while (lo - 1 >= 1 && inside(line, lo - 1) &&
+             brightness(line, lo - 1) >= top - 1 && peak - lo < half_window) {
+        --lo;
+      }
+      while (hi + 1 < length - 1 && inside(line, hi + 1) &&
+             brightness(line, hi + 1) >= top - 1 && hi - peak < half_window) {
+        ++hi;
+      }
+      peak = (lo + hi) / 2;
+      peak_value = brightness(line, peak);
     }
     if (peak < 0) continue;
     // A Gaussian on a level background, fitted to the brightness across
@@ -271,8 +317,8 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
       samples.emplace_back(i - peak, brightness(line, i));
     }
     const auto fit = FitGaussianProfile(samples, clipped_core);
-    if (!fit || std::abs(fit->centre) > 2 || fit->sigma < 0.3 ||
-        fit->sigma > 0.5 * half_window ||
+    if (!fit || std::abs(fit->centre) > std::max(2.0, fit->sigma) ||
+        fit->sigma < 0.3 || fit->sigma > 0.5 * half_window ||
         fit->rms > 0.08 * fit->amplitude + 4.0) {
       continue;
     }
@@ -281,6 +327,10 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
     p.pixel = per_column ? Eigen::Vector2d(line, centre)
                          : Eigen::Vector2d(centre, line);
     p.strength = best_value;
+    p.search_axis = per_column ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(1, 0);
+    p.centre_std_px = fit->centre_std;
+    p.width_px = fit->sigma;
+    if (!std::isfinite(p.centre_std_px)) continue;
     pixels.push_back(p);
     widths.push_back(fit->sigma);
   }

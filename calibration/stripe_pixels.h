@@ -29,6 +29,13 @@ cv::Mat LaserHueResponse(const cv::Mat& bgr, const LaserHue& color);
 struct StripePixel {
   Eigen::Vector2d pixel;  // subpixel centre of the stripe's cross-section
   double strength = 0;    // peak response
+  // The image axis the cross-section ran along ((0, 1): a column, for a
+  // mostly horizontal stripe; (1, 0): a row), and the centre's standard
+  // deviation along it from the profile fit (its residual scatter and
+  // shape: dim, narrow or one-sided profiles are less certain).
+  Eigen::Vector2d search_axis = Eigen::Vector2d(0, 1);
+  double centre_std_px = 0.1;
+  double width_px = 1;  // the profile's Gaussian sigma
 };
 
 // The stripe's centre line inside `mask` (CV_8U, non-zero = search): the

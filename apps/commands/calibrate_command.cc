@@ -11,11 +11,13 @@
 #include "calibration/sensor_yaml.h"
 #include "calibration/table_capture.h"
 #include "frontend/io/atomic_file.h"
+#include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -132,13 +134,37 @@ int RunCamera(const CameraArgs& args) {
       FormatCameraReport(calibration));
 }
 
+// --camera: a cam0/sensor.yaml (what `calibrate camera` writes), or a
+// stripe-calibration/1 file with a camera: section (a simulated capture's
+// DIR.truth.yaml, or what `smooth` refined).
+PinholeCamera ReadCameraForLaser(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  bool calibration_file = false;
+  while (in && std::getline(in, line)) {
+    if (line.rfind("format:", 0) == 0) {
+      calibration_file = line.find("stripe-calibration/") != std::string::npos;
+      break;
+    }
+  }
+  if (!calibration_file) return ReadCameraSensor(path).camera;
+  const CalibrationFile file = ReadCalibrationFile(path);
+  if (!file.values.camera) {
+    throw InputError(path,
+                     0,
+                     "has no camera: section; give --camera the "
+                     "cam0/sensor.yaml that `calibrate camera` wrote");
+  }
+  return *file.values.camera;
+}
+
 int RunLaser(const LaserArgs& args) {
   LaserCalibrationOptions options;
   options.board = Board(args.board);
   options.color = ParseLaserColor(args.color);
-  const CameraSensor camera = ReadCameraSensor(args.camera);
+  const PinholeCamera camera = ReadCameraForLaser(args.camera);
   const LaserCalibration calibration = CalibrateLaserFromImages(
-      ListImages(args.board.images), camera.camera, options, args.board.images);
+      ListImages(args.board.images), camera, options, args.board.images);
   char comment[320];
   std::snprintf(comment,
                 sizeof(comment),

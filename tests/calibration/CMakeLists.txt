@@ -11,3 +11,8 @@ stripeslam_add_test(NAME laser_calibration_test
 stripeslam_add_test(NAME table_capture_test
   SRCS table_capture_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_calibration)
+# Photograph-like captures: 1280x720, strong distortion, blur, JPEG.
+stripeslam_add_test(NAME photo_capture_test
+  SRCS photo_capture_test.cc synthetic_board.cc
+  LINK_LIBS stripeslam_calibration)
+add_dependencies(table_capture_test stripeslam)

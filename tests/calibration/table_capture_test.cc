@@ -1,5 +1,6 @@
 #include "calibration/table_capture.h"
 
+#include "calibration/disparity_table.h"
 #include "calibration/disparity_table_fit.h"
 #include "frontend/geometry/kinematic_chain.h"
 #include "frontend/io/input_error.h"
@@ -10,8 +11,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <string>
+#include <sys/wait.h>
 #include <vector>
 
 namespace stripeslam {
@@ -178,6 +182,57 @@ TEST(TableCapture, InconsistentDistancesAreAClearError) {
   std::fclose(file);
   EXPECT_NE(ErrorOf(folder).find("not a frame"), std::string::npos)
       << ErrorOf(folder);
+}
+
+// `stripeslam calibrate table --run DIR` as a user runs it: the binary
+// (STRIPESLAM_BINARY) writes a table.yaml that reads back and maps every
+// frame's pixel to its distance; a capture without distances.csv exits 1
+// with a message naming that file and leaves no table behind.
+std::string RunBinary(const std::string& args, int* exit_code) {
+  const char* binary = std::getenv("STRIPESLAM_BINARY");
+  const std::string command =
+      std::string("STRIPESLAM_QUIET=1 '") + binary + "' " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (pipe && std::fgets(buffer, sizeof(buffer), pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return output;
+}
+
+TEST(TableCapture, CalibrateTableRunThroughTheCommandLine) {
+  const char* binary = std::getenv("STRIPESLAM_BINARY");
+  if (!binary || !std::filesystem::exists(binary)) {
+    GTEST_SKIP() << "STRIPESLAM_BINARY not built";
+  }
+  std::vector<double> distances;
+  for (double d : {0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.7}) distances.push_back(d);
+  const std::string folder = WriteCapture("table_capture_cli", distances);
+  const std::string out = testing::TemporaryFolder("table_capture_cli_out");
+  int code = -1;
+  const std::string output = RunBinary(
+      "calibrate table --run '" + folder + "' --out '" + out + "/table.yaml'",
+      &code);
+  ASSERT_EQ(code, 0) << output;
+  const DisparityCurve curve = ReadDisparityTable(out + "/table.yaml");
+  const TableCapture capture = ReadTableCapture(folder);
+  ASSERT_EQ(capture.frames.size(), distances.size());
+  for (const TableCaptureFrame& frame : capture.frames) {
+    const auto range = curve.RangeAt(frame.pixel_below_horizon);
+    ASSERT_TRUE(range.has_value());
+    EXPECT_NEAR(*range, frame.distance_m, 0.01);
+  }
+  EXPECT_NEAR(curve.min_range_m, 0.25, 1e-9);
+  EXPECT_NEAR(curve.max_range_m, 0.7, 1e-9);
+
+  std::filesystem::remove(folder + "/distances.csv");
+  const std::string failed = RunBinary(
+      "calibrate table --run '" + folder + "' --out '" + out + "/bad.yaml'",
+      &code);
+  EXPECT_EQ(code, 1) << failed;
+  EXPECT_NE(failed.find("distances.csv"), std::string::npos) << failed;
+  EXPECT_FALSE(std::filesystem::exists(out + "/bad.yaml"));
 }
 
 }  // namespace
