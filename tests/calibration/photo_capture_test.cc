@@ -52,12 +52,18 @@ std::string Folder(const std::string& name) {
   return path.string();
 }
 
+// The colour cast of the room light (b, g, r added to every pixel).
+const cv::Vec3d kWarmLight(0, 4, 10);
+// Fluorescent light: white paper turns slightly green, the laser's hue.
+const cv::Vec3d kGreenishLight(3, 14, 0);
+
 // Lens blur of `blur_px` (Gaussian sigma), light falling off towards one
-// corner (a lamp to the side) with a warm ambient cast, then JPEG at
+// corner (a lamp to the side) with an ambient colour cast, then JPEG at
 // quality 85.
 void WritePhoto(const cv::Mat& rendered,
                 double blur_px,
-                const std::string& path) {
+                const std::string& path,
+                const cv::Vec3d& cast = kWarmLight) {
   cv::Mat image;
   cv::GaussianBlur(rendered, image, cv::Size(0, 0), blur_px);
   cv::Mat lit(image.size(), CV_8UC3);
@@ -67,10 +73,9 @@ void WritePhoto(const cv::Mat& rendered,
                           0.3 * (1.0 - static_cast<double>(u) / image.cols) -
                           0.1 * static_cast<double>(v) / image.rows;
       const cv::Vec3b in = image.at<cv::Vec3b>(v, u);
-      const double warm[3] = {0, 4, 10};  // b, g, r of the ambient light
       for (int c = 0; c < 3; ++c) {
         lit.at<cv::Vec3b>(v, u)[c] = static_cast<uint8_t>(
-            std::clamp(std::round(gain * in[c] + warm[c]), 0.0, 255.0));
+            std::clamp(std::round(gain * in[c] + cast[c]), 0.0, 255.0));
       }
     }
   }
@@ -202,7 +207,8 @@ TEST(CalibrationPhotos, GreenLaserOnBlurredJpegsWithBadFrames) {
   for (size_t i = 0; i < poses.size(); ++i) {
     WritePhoto(renderer.Render(poses[i], truth, green, 2.0, 500 + i),
                i % 3 == 2 ? 1.8 : 0.8,
-               folder + Name("laser", i));
+               folder + Name("laser", i),
+               i % 2 == 1 ? kGreenishLight : kWarmLight);
   }
   WritePhoto(renderer.Render(poses[0], std::nullopt, green, 2.0, 600),
              0.8,
