@@ -75,6 +75,28 @@ BoardTarget ParseBoardTarget(const std::string& cols_x_rows,
   return board;
 }
 
+namespace {
+
+// Corner detection gets slow on large photos (seconds per image, more when
+// the board is not there): it runs on a copy at most this wide/high, the
+// corners are then refined on the full image.
+constexpr int kMaxDetectionSide = 1280;
+
+double Spacing(const std::vector<cv::Point2f>& corners,
+               const BoardTarget& board) {
+  double spacing = 1e9;
+  for (int r = 0; r < board.rows; ++r) {
+    for (int c = 0; c + 1 < board.cols; ++c) {
+      const cv::Point2f d =
+          corners[r * board.cols + c + 1] - corners[r * board.cols + c];
+      spacing = std::min(spacing, static_cast<double>(std::hypot(d.x, d.y)));
+    }
+  }
+  return spacing;
+}
+
+}  // namespace
+
 std::optional<std::vector<cv::Point2f>> FindBoard(const cv::Mat& image,
                                                   const BoardTarget& board) {
   cv::Mat gray;
@@ -82,6 +104,13 @@ std::optional<std::vector<cv::Point2f>> FindBoard(const cv::Mat& image,
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   } else {
     gray = image;
+  }
+  const double scale = std::min(
+      1.0,
+      static_cast<double>(kMaxDetectionSide) / std::max(gray.cols, gray.rows));
+  cv::Mat small = gray;
+  if (scale < 1) {
+    cv::resize(gray, small, cv::Size(), scale, scale, cv::INTER_AREA);
   }
   std::vector<cv::Point2f> corners;
   if (board.pattern != BoardPattern::kChessboard) {
@@ -93,33 +122,32 @@ std::optional<std::vector<cv::Point2f>> FindBoard(const cv::Mat& image,
     }
     return corners;
   }
-  const bool found = cv::findChessboardCorners(
-      gray,
+  bool found = cv::findChessboardCorners(
+      small,
       board.PatternSize(),
       corners,
       cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+  bool subpixel = false;
   if (!found) {
     // The sector-based detector copes better with blur, small squares and
     // a bright stripe across the board; its corners are already subpixel.
-    if (cv::findChessboardCornersSB(
-            gray,
-            board.PatternSize(),
-            corners,
-            cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY)) {
-      return corners;
-    }
-    return std::nullopt;
+    found = cv::findChessboardCornersSB(
+        small,
+        board.PatternSize(),
+        corners,
+        cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
+    subpixel = found && scale == 1;
+  }
+  if (!found) return std::nullopt;
+  if (subpixel) return corners;
+  // Back to full-image pixels (pixel centres at integers in both).
+  for (cv::Point2f& c : corners) {
+    c.x = static_cast<float>((c.x + 0.5) / scale - 0.5);
+    c.y = static_cast<float>((c.y + 0.5) / scale - 0.5);
   }
   // Refine within a window well inside one square.
-  double spacing = 1e9;
-  for (int r = 0; r < board.rows; ++r) {
-    for (int c = 0; c + 1 < board.cols; ++c) {
-      const cv::Point2f d =
-          corners[r * board.cols + c + 1] - corners[r * board.cols + c];
-      spacing = std::min(spacing, static_cast<double>(std::hypot(d.x, d.y)));
-    }
-  }
-  const int half = std::clamp(static_cast<int>(spacing / 3), 2, 11);
+  const int half =
+      std::clamp(static_cast<int>(Spacing(corners, board) / 3), 2, 11);
   cv::cornerSubPix(
       gray,
       corners,

@@ -5,6 +5,7 @@
 // the bad frames a real session has (no board, board half out of view,
 // laser off). Both commands must skip the bad frames by name and still
 // meet their floors on the rest.
+#include "calibration/board_target.h"
 #include "calibration/camera_calibration.h"
 #include "calibration/image_folder.h"
 #include "calibration/laser_calibration.h"
@@ -153,6 +154,7 @@ TEST(CalibrationPhotos, CameraFromBlurredJpegsWithBadFrames) {
   int used = 0;
   for (const CalibrationView& view : result.views) used += view.used;
   EXPECT_GE(used, 10);
+  std::filesystem::remove_all(folder);
   // Pixels land where the true camera puts them, out to the corners.
   for (double x : {-0.6, 0.0, 0.6}) {
     for (double y : {-0.35, 0.0, 0.35}) {
@@ -161,6 +163,44 @@ TEST(CalibrationPhotos, CameraFromBlurredJpegsWithBadFrames) {
           << x << " " << y;
     }
   }
+}
+
+// A large photo (2560x1440: the board is found on a half-size copy, then
+// refined on the full image) gives corners as accurate as the 1280x720
+// original, against the true projection of the board's corners.
+TEST(CalibrationPhotos, LargePhotoCornersAreAccurate) {
+  const PinholeCamera camera = PhotoCamera();
+  const testing::SyntheticBoardRenderer renderer(camera, PhotoBoard());
+  const Rigid3d pose = renderer.Poses(1, 47)[0];
+  const cv::Mat half = renderer.Render(pose, std::nullopt, {}, 1.0, 700);
+  cv::Mat large;
+  cv::resize(half, large, cv::Size(2560, 1440), 0, 0, cv::INTER_CUBIC);
+  const auto half_corners = FindBoard(half, PhotoBoard());
+  const auto large_corners = FindBoard(large, PhotoBoard());
+  ASSERT_TRUE(half_corners.has_value());
+  ASSERT_TRUE(large_corners.has_value());
+  const auto object = PhotoBoard().ObjectPoints();
+  ASSERT_EQ(large_corners->size(), object.size());
+  double half_sum = 0, large_sum = 0;
+  for (size_t k = 0; k < object.size(); ++k) {
+    const Eigen::Vector2d truth = camera.Project(Eigen::Vector3d(
+        pose * Eigen::Vector3d(object[k].x, object[k].y, object[k].z)));
+    const Eigen::Vector2d h((*half_corners)[k].x, (*half_corners)[k].y);
+    // Large-image pixel x maps to (x - 0.5) / 2 in the original.
+    const Eigen::Vector2d l(((*large_corners)[k].x - 0.5) / 2,
+                            ((*large_corners)[k].y - 0.5) / 2);
+    half_sum += (h - truth).squaredNorm();
+    large_sum += (l - truth).squaredNorm();
+  }
+  const double half_rms = std::sqrt(half_sum / object.size());
+  const double large_rms = std::sqrt(large_sum / object.size());
+  std::printf(
+      "corner RMS vs truth: 1280x720 %.3f px, 2560x1440 %.3f px "
+      "(in 1280x720 pixels)\n",
+      half_rms,
+      large_rms);
+  EXPECT_LT(large_rms, 0.15);
+  EXPECT_LT(large_rms, 1.5 * half_rms + 0.02);
 }
 
 // A laser plane below the camera, tilted up to the far field.
@@ -236,6 +276,7 @@ TEST(CalibrationPhotos, GreenLaserOnBlurredJpegsWithBadFrames) {
   int used = 0;
   for (const LaserView& view : result.views) used += view.used;
   EXPECT_GE(used, 7);
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace
