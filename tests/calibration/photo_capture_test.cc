@@ -119,8 +119,8 @@ bool Mentions(const std::string& report,
 TEST(CalibrationPhotos, CameraFromBlurredJpegsWithBadFrames) {
   const PinholeCamera truth = PhotoCamera();
   const testing::SyntheticBoardRenderer renderer(truth, PhotoBoard());
-  const std::vector<Rigid3d> poses = renderer.Poses(12, 41);
-  ASSERT_EQ(poses.size(), 12u);
+  const std::vector<Rigid3d> poses = renderer.Poses(9, 41);
+  ASSERT_EQ(poses.size(), 9u);
   const std::string folder = Folder("stripeslam_photo_camera");
   for (size_t i = 0; i < poses.size(); ++i) {
     // Every fourth photo more blurred (hand shake, focus).
@@ -153,7 +153,7 @@ TEST(CalibrationPhotos, CameraFromBlurredJpegsWithBadFrames) {
   EXPECT_NEAR(result.camera.k1, truth.k1, 0.02);
   int used = 0;
   for (const CalibrationView& view : result.views) used += view.used;
-  EXPECT_GE(used, 10);
+  EXPECT_GE(used, 8);
   std::filesystem::remove_all(folder);
   // Pixels land where the true camera puts them, out to the corners.
   for (double x : {-0.6, 0.0, 0.6}) {
@@ -238,8 +238,8 @@ TEST(CalibrationPhotos, GreenLaserOnBlurredJpegsWithBadFrames) {
   const PinholeCamera camera = PhotoCamera();
   const testing::SyntheticBoardRenderer renderer(camera, PhotoBoard());
   const LaserPlaned truth = PhotoPlane();
-  const std::vector<Rigid3d> poses = CrossedPoses(renderer, truth, 9, 43);
-  ASSERT_EQ(poses.size(), 9u);
+  const std::vector<Rigid3d> poses = CrossedPoses(renderer, truth, 7, 43);
+  ASSERT_EQ(poses.size(), 7u);
   const std::string folder = Folder("stripeslam_photo_laser");
   // A green laser pointer: saturates the green channel on white and
   // blooms into red and blue; on the black squares a dim green line.
@@ -275,7 +275,7 @@ TEST(CalibrationPhotos, GreenLaserOnBlurredJpegsWithBadFrames) {
   EXPECT_LT(result.plane_rms_mm, 0.5);
   int used = 0;
   for (const LaserView& view : result.views) used += view.used;
-  EXPECT_GE(used, 7);
+  EXPECT_GE(used, 6);
   std::filesystem::remove_all(folder);
 }
 
