@@ -3,6 +3,7 @@
 add_library(stripeslam_backend STATIC
   solver/solver_choice.cc
   posegraph/gnc_weights.cc
+  posegraph/loop_closure_consistency.cc
   posegraph/pose_graph_initialization.cc
   posegraph/pose_graph_optimizer.cc
   posegraph/pose_graph_summary.cc

@@ -310,7 +310,8 @@ std::map<int, SE2d> RobustChordalInitialization(
   for (size_t e = 0; e < m; ++e) {
     kappa[e] = 1.0 / graph.edges[e].information.inverse()(2, 2);
   }
-  const double c2 = ChiSquaredQuantile(options.inlier_probability, 1);
+  const double c2 = options.threshold_factor *
+                    ChiSquaredQuantile(options.inlier_probability, 1);
   std::vector<double> weights(m, 1.0);
   // GNC starts from the odometry chain's rotations, which no loop closure
   // (true or false) has touched, rather than from the corrupted least
@@ -359,6 +360,7 @@ std::map<int, SE2d> RobustChordalInitialization(
   // GNC again on the translation step with these rotations: a false loop
   // closure whose rotation happens to agree still has a wrong translation.
   const double c2_translation =
+      options.threshold_factor *
       ChiSquaredQuantile(options.inlier_probability, 2);
   std::map<int, SE2d> poses =
       problem.SolveTranslations(theta, options.translation_weight, weights);

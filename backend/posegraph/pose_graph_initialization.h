@@ -45,6 +45,12 @@ std::map<int, SE2d> ChordalInitialization(
 struct RobustChordalOptions {
   GncKernel kernel = GncKernel::kTruncatedLeastSquares;
   double inlier_probability = 0.99;
+  // Multiplies both thresholds (rotation chi2(1), translation chi2(2)).
+  // The steps are relaxations (rotations without the translations'
+  // information, then translations with rotations fixed), so a true loop
+  // closure's residual there can exceed its quantile several times where
+  // the odometry drifts; the later full solve judges at the quantile itself.
+  double threshold_factor = 1.0;
   double mu_factor = 1.4;
   int max_iterations = 100;
   ChordalTranslationWeight translation_weight =

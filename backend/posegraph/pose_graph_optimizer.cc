@@ -202,6 +202,7 @@ std::map<int, SE2d> Initialize(const PoseGraphOptions& options,
         robust.kernel = options.robust_kernel;
         robust.inlier_probability = options.inlier_probability;
         robust.mu_factor = options.gnc_mu_factor;
+        robust.threshold_factor = options.init_threshold_factor;
         robust.translation_weight = translation_weight;
         return RobustChordalInitialization(graph, robust, robust_weights);
       }

@@ -44,6 +44,8 @@ struct PoseGraphOptions {
   // A rejected loop closure whose chi2 (left out of the solve) is below
   // readmission_factor * threshold is tried again in the solve.
   double readmission_factor = 4.0;
+  // RobustChordalOptions::threshold_factor of the robust initialization.
+  double init_threshold_factor = 1.0;
   double gnc_mu_factor = 1.4;     // mu step of the GNC schedule
   int max_gnc_iterations = 40;    // outer GNC iterations on the full problem
   int gnc_inner_iterations = 30;  // LM iterations per GNC iteration

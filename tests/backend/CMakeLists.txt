@@ -18,6 +18,7 @@ stripeslam_add_test(NAME html_report_test
   LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME posegraph_test
   SRCS posegraph/pose_graph_optimizer_test.cc posegraph/synthetic_pose_graph.cc
+       posegraph/loop_closure_consistency_test.cc
   LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME posegraph_dataset_test
   SRCS posegraph/pose_graph_dataset_test.cc posegraph/synthetic_pose_graph.cc
