@@ -13,6 +13,7 @@ add_library(stripeslam_calibration STATIC
   laser_refinement.cc
   plane_fit.cc
   sensor_yaml.cc
+  stripe_clearance.cc
   stripe_pixels.cc
   table_capture.cc
 )

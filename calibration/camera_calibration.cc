@@ -1,5 +1,6 @@
 #include "calibration/camera_calibration.h"
 
+#include "calibration/stripe_clearance.h"
 #include "frontend/io/input_error.h"
 
 #include <opencv2/calib3d.hpp>
@@ -64,9 +65,18 @@ CameraCalibration CalibrateFromViews(std::vector<CalibrationView> views,
   std::vector<cv::Mat> rvecs, tvecs;
   double rms = 0;
   for (int round = 0; round < 4; ++round) {
-    std::vector<std::vector<cv::Point3f>> object_points(active.size(), object);
+    std::vector<std::vector<cv::Point3f>> object_points;
     std::vector<std::vector<cv::Point2f>> image_points;
-    for (int i : active) image_points.push_back(views[i].corners);
+    for (int i : active) {
+      const CalibrationView& view = views[i];
+      object_points.emplace_back();
+      image_points.emplace_back();
+      for (size_t c = 0; c < view.corners.size(); ++c) {
+        if (!view.corner_used.empty() && !view.corner_used[c]) continue;
+        object_points.back().push_back(object[c]);
+        image_points.back().push_back(view.corners[c]);
+      }
+    }
     k = cv::Mat();
     dist = cv::Mat();
     rms = cv::calibrateCamera(object_points,
@@ -193,6 +203,13 @@ CameraCalibration CalibrateCameraFromImages(
     if (auto corners = FindBoard(image, options.board)) {
       view.board_found = true;
       view.corners = std::move(*corners);
+      if (options.laser_color && image.channels() == 3) {
+        view.corner_used = CornersClearOfStripe(
+            view.corners,
+            options.board,
+            StripePixelsInsideCorners(
+                image, view.corners, options.board, *options.laser_color));
+      }
     }
     views.push_back(std::move(view));
   }

@@ -1,10 +1,12 @@
 #pragma once
 
 #include "calibration/board_target.h"
+#include "calibration/stripe_pixels.h"
 #include "frontend/geometry/pinhole_camera.h"
 
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,9 @@ struct CameraCalibrationOptions {
   double reject_factor = 3;  // views above factor x median error go
   double reject_floor_px = 0.25;  // ... but never those below this
   int min_views = 3;
+  // Photos with the laser on: corners under its stripe (this colour) are
+  // left out (the laser's light pulls them).
+  std::optional<LaserHue> laser_color;
 };
 
 // One image of the capture.
@@ -26,6 +31,8 @@ struct CalibrationView {
   double rms_px = 0;          // reprojection RMS of its corners
   double board_tilt_deg = 0;  // angle between board normal and optical axis
   std::vector<cv::Point2f> corners;
+  // Per corner, whether it is used (empty: all): false under the stripe.
+  std::vector<bool> corner_used;
   cv::Vec3d rvec, tvec;  // cam0_from_board, when used
 };
 

@@ -2,9 +2,9 @@
 
 #include "calibration/laser_refinement.h"
 #include "calibration/plane_fit.h"
+#include "calibration/stripe_clearance.h"
 #include "frontend/io/input_error.h"
 
-#include <Eigen/QR>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -59,54 +59,6 @@ std::optional<Eigen::Vector3d> OnBoard(const PinholeCamera& camera,
   const double depth = n.dot(cam_from_board.translation) / along;
   if (depth <= 0) return std::nullopt;
   return Eigen::Vector3d(depth * *ray);
-}
-
-// The stripe's centre line in the image as a quadratic along the search
-// axis (it is a conic through the distortion, close to a parabola over a
-// board): value along `axis` as a function of the other coordinate.
-struct StripeCurve {
-  Eigen::Vector3d coefficients = Eigen::Vector3d::Zero();
-  Eigen::Vector2d axis = Eigen::Vector2d(0, 1);
-  bool valid = false;
-
-  static StripeCurve Fit(const std::vector<Eigen::Vector2d>& pixels,
-                         const Eigen::Vector2d& axis) {
-    StripeCurve curve;
-    curve.axis = axis;
-    if (pixels.size() < 6) return curve;
-    const Eigen::Vector2d along(axis.y(), axis.x());
-    Eigen::MatrixXd a(pixels.size(), 3);
-    Eigen::VectorXd b(pixels.size());
-    for (size_t k = 0; k < pixels.size(); ++k) {
-      const double t = pixels[k].dot(along);
-      a.row(k) << 1, t, t * t;
-      b(k) = pixels[k].dot(axis);
-    }
-    curve.coefficients = a.colPivHouseholderQr().solve(b);
-    curve.valid = curve.coefficients.allFinite();
-    return curve;
-  }
-  // Distance of a pixel from the curve along the search axis.
-  double Offset(const Eigen::Vector2d& pixel) const {
-    const Eigen::Vector2d along(axis.y(), axis.x());
-    const double t = pixel.dot(along);
-    return std::abs(pixel.dot(axis) - (coefficients(0) + coefficients(1) * t +
-                                       coefficients(2) * t * t));
-  }
-};
-
-// Smallest spacing of neighbouring corners in the image [px].
-double CornerSpacing(const std::vector<cv::Point2f>& corners,
-                     const BoardTarget& board) {
-  double spacing = 1e9;
-  for (int r = 0; r < board.rows; ++r) {
-    for (int c = 0; c + 1 < board.cols; ++c) {
-      const cv::Point2f d =
-          corners[r * board.cols + c + 1] - corners[r * board.cols + c];
-      spacing = std::min(spacing, static_cast<double>(std::hypot(d.x, d.y)));
-    }
-  }
-  return spacing;
 }
 
 std::string TooFew(int with_board, int with_stripe, int needed) {
@@ -224,29 +176,23 @@ LaserCalibration CalibrateLaserFromViews(std::vector<LaserView> views,
     view.inliers = static_cast<int>(inliers[i].size());
     LaserRefinementView r;
     r.cam_from_board = view.cam_from_board;
-    // The corner refinement's half window (FindBoard: a third of the
-    // spacing) plus the stripe's reach (3 sigma of its profile).
-    const StripeCurve stripe =
-        options.drop_corners_under_stripe
-            ? StripeCurve::Fit(view.stripe_pixels, view.stripe_search_axis)
-            : StripeCurve();
-    const double clearance_px =
-        std::clamp(CornerSpacing(view.corners, options.board) / 3, 2.0, 11.0) +
-        3.0 * std::max(1.0, view.stripe_width_px);
-    for (size_t k = 0; k < object.size(); ++k) {
-      const Eigen::Vector2d pixel(view.corners[k].x, view.corners[k].y);
-      if (stripe.valid && stripe.Offset(pixel) < clearance_px) continue;
-      r.corners_in_board.emplace_back(object[k].x, object[k].y, object[k].z);
-      r.corner_pixels.push_back(pixel);
-    }
-    // Keep the board pose determined: too few corners left -> all of them.
-    if (r.corner_pixels.size() < object.size() / 3) {
-      r.corners_in_board.clear();
-      r.corner_pixels.clear();
-      for (size_t k = 0; k < object.size(); ++k) {
-        r.corners_in_board.emplace_back(object[k].x, object[k].y, object[k].z);
-        r.corner_pixels.emplace_back(view.corners[k].x, view.corners[k].y);
+    // Corners under the stripe are left out (CornersClearOfStripe).
+    std::vector<StripePixel> stripe;
+    if (options.drop_corners_under_stripe) {
+      for (const Eigen::Vector2d& pixel : view.stripe_pixels) {
+        StripePixel p;
+        p.pixel = pixel;
+        p.search_axis = view.stripe_search_axis;
+        p.width_px = view.stripe_width_px;
+        stripe.push_back(p);
       }
+    }
+    const std::vector<bool> clear =
+        CornersClearOfStripe(view.corners, options.board, stripe);
+    for (size_t k = 0; k < object.size(); ++k) {
+      if (!clear[k]) continue;
+      r.corners_in_board.emplace_back(object[k].x, object[k].y, object[k].z);
+      r.corner_pixels.emplace_back(view.corners[k].x, view.corners[k].y);
     }
     r.search_axis = view.stripe_search_axis;
     for (int k : inliers[i]) {

@@ -90,6 +90,7 @@ struct CameraArgs {
   std::string out = "cam0.yaml";
   bool fit_k3 = false;
   double rate_hz = 15;
+  std::string laser_color;
 };
 
 struct LaserArgs {
@@ -117,6 +118,9 @@ int RunCamera(const CameraArgs& args) {
   CameraCalibrationOptions options;
   options.board = Board(args.board);
   options.fit_k3 = args.fit_k3;
+  if (!args.laser_color.empty()) {
+    options.laser_color = ParseLaserColor(args.laser_color);
+  }
   const CameraCalibration calibration = CalibrateCameraFromImages(
       ListImages(args.board.images), options, args.board.images);
   char comment[256];
@@ -234,6 +238,11 @@ CommandRunner AddCalibrate(CLI::App* parent) {
   Option(camera_cmd, "--out", &camera->out, "Output cam0/sensor.yaml");
   camera_cmd->add_flag("--k3", camera->fit_k3, "Also fit the k3 radial term");
   Option(camera_cmd, "--rate-hz", &camera->rate_hz, "Frame rate to write [Hz]");
+  camera_cmd->add_option("--laser-color",
+                         camera->laser_color,
+                         "Photos with the laser on: its colour (red, green, "
+                         "blue or a hue); corners under the stripe are left "
+                         "out");
 
   auto laser = std::make_shared<LaserArgs>();
   auto* laser_cmd = sub->add_subcommand(

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -80,6 +81,46 @@ TEST(CameraCalibration, RecoversIntrinsicsWithinOnePercent) {
       EXPECT_LT((result.camera.Project(p) - truth.Project(p)).norm(), 1.0);
     }
   }
+}
+
+// Photos with a red stripe across the board (--laser-color red): the
+// corners under it are left out and the intrinsics stay within 1 %.
+TEST(CameraCalibration, LeavesOutCornersUnderTheLaserStripe) {
+  const testing::SyntheticBoardRenderer renderer(TestCamera(), TestBoard());
+  LaserPlaned plane;
+  plane.normal = Eigen::Vector3d(-0.03, 0.97, -0.24).normalized();
+  plane.d = 0.02;
+  const std::vector<Rigid3d> poses = renderer.Poses(14, 3);
+  const std::string folder = Folder("stripeslam_camera_stripe");
+  for (size_t i = 0; i < poses.size(); ++i) {
+    char file[32];
+    std::snprintf(file, sizeof(file), "/view%02zu.png", i);
+    cv::imwrite(
+        folder + file,
+        renderer.Render(poses[i], plane, cv::Vec3d(60, 60, 400), 1.5, 10 + i));
+  }
+  CameraCalibrationOptions options = Options();
+  options.laser_color = ParseLaserColor("red");
+  const CameraCalibration result =
+      CalibrateCameraFromImages(ListImages(folder), options, folder);
+  int left_out = 0, views_with_stripe = 0;
+  for (const CalibrationView& view : result.views) {
+    const int n = static_cast<int>(
+        std::count(view.corner_used.begin(), view.corner_used.end(), false));
+    left_out += n;
+    views_with_stripe += n > 0;
+  }
+  std::printf("%d corners left out in %d views; fx %.2f cy %.2f\n",
+              left_out,
+              views_with_stripe,
+              result.camera.fx,
+              result.camera.cy);
+  EXPECT_GE(views_with_stripe, 3);
+  const PinholeCamera truth = TestCamera();
+  EXPECT_NEAR(result.camera.fx, truth.fx, 0.01 * truth.fx);
+  EXPECT_NEAR(result.camera.fy, truth.fy, 0.01 * truth.fy);
+  EXPECT_NEAR(result.camera.cx, truth.cx, 0.01 * truth.cx);
+  EXPECT_NEAR(result.camera.cy, truth.cy, 0.01 * truth.cy);
 }
 
 TEST(CameraCalibration, RejectsAViewWithBadCorners) {
