@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 namespace stripeslam {
 
@@ -43,7 +45,6 @@ void StripeDetector::ComputeSignals(const cv::Mat& bgr) const {
     height_ = height;
     dominance_.assign(static_cast<size_t>(width) * height, 0);
     brightness_.assign(static_cast<size_t>(width) * height, 0);
-    smoothed_.assign(height, 0);
     candidates_.assign(static_cast<size_t>(width) * kMaxCandidates,
                        Candidate());
     num_candidates_.assign(width, 0);
@@ -51,20 +52,51 @@ void StripeDetector::ComputeSignals(const cv::Mat& bgr) const {
     accepted_.assign(width, 0);
   }
   const int channel = options_.color.bgr_channel;
-  // Row-major read, column-major write: the column loop then streams.
+  const int tiles = (height + kTileRows - 1) / kTileRows;
+  tile_max_.resize(static_cast<size_t>(width) * tiles);
   if (channel >= 0) {
+    // Dominance only (brightness is read near candidates), kTileRows rows
+    // at a time: each column's rows of a tile are contiguous, so reads and
+    // writes both stream; each tile's maximum lets the column scan skip it.
     const int other_a = (channel + 1) % 3, other_b = (channel + 2) % 3;
-    for (int v = 0; v < height; ++v) {
-      const uint8_t* pixel = bgr.ptr<uint8_t>(v);
-      int16_t* dominance = dominance_.data() + v;
-      int16_t* brightness = brightness_.data() + v;
-      for (int u = 0; u < width; ++u, pixel += 3) {
-        const int laser = pixel[channel];
-        const int other = std::max(pixel[other_a], pixel[other_b]);
-        dominance[static_cast<size_t>(u) * height] =
-            static_cast<int16_t>(laser - other);
-        brightness[static_cast<size_t>(u) * height] =
-            static_cast<int16_t>(laser + other);
+    const size_t step = bgr.step;
+    const auto tile_pass = [&](int tile, auto rows_constant) {
+      constexpr int kRows = decltype(rows_constant)::value;
+      const int first_row = tile * kTileRows;
+      const uint8_t* row_pixels = bgr.ptr<uint8_t>(first_row);
+      for (int u = 0; u < width; ++u) {
+        int16_t* dominance =
+            dominance_.data() + static_cast<size_t>(u) * height + first_row;
+        const uint8_t* pixel = row_pixels + 3 * u;
+        int tile_max = -255;
+        for (int r = 0; r < kRows; ++r, pixel += step) {
+          const int value =
+              pixel[channel] - std::max(pixel[other_a], pixel[other_b]);
+          dominance[r] = static_cast<int16_t>(value);
+          tile_max = std::max(tile_max, value);
+        }
+        tile_max_[static_cast<size_t>(u) * tiles + tile] =
+            static_cast<int16_t>(tile_max);
+      }
+    };
+    const int full_tiles = height / kTileRows;
+    for (int tile = 0; tile < full_tiles; ++tile) {
+      tile_pass(tile, std::integral_constant<int, kTileRows>());
+    }
+    // The last, partial tile row by row.
+    for (int first = full_tiles * kTileRows; first < height; ++first) {
+      const uint8_t* row_pixels = bgr.ptr<uint8_t>(first);
+      for (int u = 0; u < width; ++u) {
+        const uint8_t* pixel = row_pixels + 3 * u;
+        const int value =
+            pixel[channel] - std::max(pixel[other_a], pixel[other_b]);
+        dominance_[static_cast<size_t>(u) * height + first] =
+            static_cast<int16_t>(value);
+        int16_t& tile_max =
+            tile_max_[static_cast<size_t>(u) * tiles + full_tiles];
+        if (first == full_tiles * kTileRows || value > tile_max) {
+          tile_max = static_cast<int16_t>(value);
+        }
       }
     }
     return;
@@ -93,6 +125,33 @@ void StripeDetector::ComputeSignals(const cv::Mat& bgr) const {
           static_cast<int16_t>((r + g + b) * 2 / 3);
     }
   }
+  for (int u = 0; u < width; ++u) {
+    const int16_t* dominance =
+        dominance_.data() + static_cast<size_t>(u) * height;
+    for (int tile = 0; tile < tiles; ++tile) {
+      const int first_row = tile * kTileRows;
+      const int last_row = std::min(height, first_row + kTileRows);
+      tile_max_[static_cast<size_t>(u) * tiles + tile] =
+          *std::max_element(dominance + first_row, dominance + last_row);
+    }
+  }
+}
+
+void StripeDetector::FillBrightness(int column,
+                                    int first_row,
+                                    int last_row) const {
+  const int channel = options_.color.bgr_channel;
+  if (channel < 0) return;  // a hue: computed with the dominance
+  const int other_a = (channel + 1) % 3, other_b = (channel + 2) % 3;
+  int16_t* brightness =
+      brightness_.data() + static_cast<size_t>(column) * height_;
+  first_row = std::max(0, first_row);
+  last_row = std::min(height_ - 1, last_row);
+  for (int v = first_row; v <= last_row; ++v) {
+    const uint8_t* pixel = image_->ptr<uint8_t>(v) + 3 * column;
+    brightness[v] = static_cast<int16_t>(
+        pixel[channel] + std::max(pixel[other_a], pixel[other_b]));
+  }
 }
 
 int StripeDetector::DetectColumn(
@@ -110,12 +169,14 @@ int StripeDetector::DetectColumn(
   const int side = static_cast<int>(std::ceil(max_width)) + 1;
   const int min_contrast4 = static_cast<int>(4 * options_.min_contrast);
 
-  int32_t* smoothed = smoothed_.data();
-  smoothed[0] = 3 * dominance[0] + dominance[1];
-  for (int v = 1; v + 1 < height; ++v) {
-    smoothed[v] = dominance[v - 1] + 2 * dominance[v] + dominance[v + 1];
-  }
-  smoothed[height - 1] = 3 * dominance[height - 1] + dominance[height - 2];
+  // [1 2 1]-smoothed dominance.
+  const auto smoothed_at = [&](int v) -> int {
+    if (v <= 0) return 3 * dominance[0] + dominance[1];
+    if (v >= height - 1) {
+      return 3 * dominance[height - 1] + dominance[height - 2];
+    }
+    return dominance[v - 1] + 2 * dominance[v] + dominance[v + 1];
+  };
 
   // The strongest few local maxima that stand above both sides.
   const int max_candidates =
@@ -123,41 +184,54 @@ int StripeDetector::DetectColumn(
   int seed_row[kMaxCandidates];
   int seed_contrast[kMaxCandidates];
   int num_seeds = 0;
-  for (int v = 1; v + 1 < height; ++v) {
-    const int32_t peak = smoothed[v];
-    if (peak < min_contrast4 || peak <= smoothed[v - 1] ||
-        peak < smoothed[v + 1]) {
-      continue;
-    }
-    const int32_t above = smoothed[std::max(0, v - side)];
-    const int32_t below = smoothed[std::min(height - 1, v + side)];
-    const int contrast = peak - std::max(above, below);
-    if (contrast < min_contrast4) continue;
-    // Merge with a stronger seed close by (a pink stripe's two D humps).
-    bool merged = false;
-    for (int i = 0; i < num_seeds; ++i) {
-      if (std::abs(seed_row[i] - v) <= half_window + 1) {
-        if (contrast > seed_contrast[i]) {
-          seed_row[i] = v;
-          seed_contrast[i] = contrast;
+  // A seed needs a dominance of min_contrast within one row (the smoothed
+  // value is at most 4 times the largest of three): only tiles reaching
+  // it, and one row each side, are scanned.
+  const int tiles = (height + kTileRows - 1) / kTileRows;
+  const int16_t* tile_max =
+      tile_max_.data() + static_cast<size_t>(column) * tiles;
+  int next_row = 1;
+  for (int tile = 0; tile < tiles; ++tile) {
+    if (tile_max[tile] < options_.min_contrast) continue;
+    const int block = std::max(next_row, tile * kTileRows - 1);
+    const int block_end = std::min(height - 1, (tile + 1) * kTileRows + 1);
+    next_row = std::max(next_row, block_end);
+    for (int v = block; v < block_end; ++v) {
+      const int peak = smoothed_at(v);
+      if (peak < min_contrast4 || peak <= smoothed_at(v - 1) ||
+          peak < smoothed_at(v + 1)) {
+        continue;
+      }
+      const int above = smoothed_at(std::max(0, v - side));
+      const int below = smoothed_at(std::min(height - 1, v + side));
+      const int contrast = peak - std::max(above, below);
+      if (contrast < min_contrast4) continue;
+      // Merge with a stronger seed close by (a pink stripe's two D humps).
+      bool merged = false;
+      for (int i = 0; i < num_seeds; ++i) {
+        if (std::abs(seed_row[i] - v) <= half_window + 1) {
+          if (contrast > seed_contrast[i]) {
+            seed_row[i] = v;
+            seed_contrast[i] = contrast;
+          }
+          merged = true;
+          break;
         }
-        merged = true;
-        break;
       }
-    }
-    if (merged) continue;
-    if (num_seeds < max_candidates) {
-      seed_row[num_seeds] = v;
-      seed_contrast[num_seeds] = contrast;
-      ++num_seeds;
-    } else {
-      int weakest = 0;
-      for (int i = 1; i < num_seeds; ++i) {
-        if (seed_contrast[i] < seed_contrast[weakest]) weakest = i;
-      }
-      if (contrast > seed_contrast[weakest]) {
-        seed_row[weakest] = v;
-        seed_contrast[weakest] = contrast;
+      if (merged) continue;
+      if (num_seeds < max_candidates) {
+        seed_row[num_seeds] = v;
+        seed_contrast[num_seeds] = contrast;
+        ++num_seeds;
+      } else {
+        int weakest = 0;
+        for (int i = 1; i < num_seeds; ++i) {
+          if (seed_contrast[i] < seed_contrast[weakest]) weakest = i;
+        }
+        if (contrast > seed_contrast[weakest]) {
+          seed_row[weakest] = v;
+          seed_contrast[weakest] = contrast;
+        }
       }
     }
   }
@@ -173,6 +247,9 @@ int StripeDetector::DetectColumn(
       double Width() const { return right_edge - left_edge; }
     };
     const int seed = seed_row[i];
+    // The rows measure() and FitRow() may read.
+    FillBrightness(
+        column, seed - half_window - side - 2, seed + half_window + side + 2);
     const auto measure = [&](const int16_t* signal) {
       Profile p;
       p.peak_row = seed;
@@ -257,7 +334,8 @@ int StripeDetector::DetectColumn(
     const double contrast = seed_contrast[i] / 4.0;
     const double strength =
         1.0 - std::exp(-contrast / (3 * options_.min_contrast));
-    const double narrowness = 1.0 - std::pow(fwhm / max_width, 4);
+    const double relative_width2 = (fwhm / max_width) * (fwhm / max_width);
+    const double narrowness = 1.0 - relative_width2 * relative_width2;
     const double quality = std::clamp(strength * narrowness, 1e-3, 1.0);
     // Insert by contrast, strongest first.
     Candidate candidate{row, quality, seed_contrast[i], peak_row, fwhm};
@@ -273,32 +351,49 @@ int StripeDetector::DetectColumn(
   return num_valid;
 }
 
-bool StripeDetector::FitRow(int column,
-                            int centre,
-                            double fwhm,
-                            double* row) const {
+bool StripeDetector::FitRow(
+    int column, int centre, double fwhm, double* row, double* row_std) const {
   const int height = height_;
   const int16_t* dominance =
       dominance_.data() + static_cast<size_t>(column) * height;
-  const int16_t* brightness =
-      brightness_.data() + static_cast<size_t>(column) * height;
-  const bool primary = options_.color.bgr_channel >= 0;
+  const int laser_channel = options_.color.bgr_channel;
+  const bool primary = laser_channel >= 0;
   const int half = std::clamp(static_cast<int>(std::ceil(fwhm)), 2, 6);
   const double relative2 =
       options_.fit_relative_noise * options_.fit_relative_noise;
-  const double noise2 = options_.fit_noise_dn * options_.fit_noise_dn;
+  // Luma: full resolution in 4:2:0 JPEG (where the colour is smeared over
+  // two rows), about a third of the laser's light, half the noise of D.
+  const bool luma = use_luma_;
+  const double noise_dn =
+      luma ? 0.5 * options_.fit_noise_dn : options_.fit_noise_dn;
+  const double noise2 = noise_dn * noise_dn;
+  const auto signal = [&](int v) -> double {
+    if (!luma) return dominance[v];
+    const uint8_t* p = image_->ptr<uint8_t>(v) + 3 * column;
+    return (29.0 * p[0] + 150.0 * p[1] + 77.0 * p[2]) * (1.0 / 256);
+  };
+  const auto clipped = [&](int v) {
+    const uint8_t* p = image_->ptr<uint8_t>(v) + 3 * column;
+    if (luma) {
+      // A clipped red blooms into green and blue, so the luma still grows
+      // nearly in proportion (slope 0.37 instead of 0.35): only clipped
+      // green or blue make a row unusable.
+      return std::max(p[0], p[1]) >= options_.saturation_level;
+    }
+    return primary && p[laser_channel] >= options_.saturation_level;
+  };
   for (int iteration = 0; iteration < 2; ++iteration) {
     // Background: a line through two rows each side beyond the window.
     const int top = centre - half - 2, bottom = centre + half + 2;
     if (top < 0 || bottom >= height) return false;
-    const double background_top = 0.5 * (dominance[top] + dominance[top + 1]);
+    const double background_top = 0.5 * (signal(top) + signal(top + 1));
     const double background_bottom =
-        0.5 * (dominance[bottom] + dominance[bottom - 1]);
+        0.5 * (signal(bottom) + signal(bottom - 1));
     const double slope = (background_bottom - background_top) / (2 * half + 3);
     const double background = 0.5 * (background_top + background_bottom);
     double peak = 0;
     for (int x = -half; x <= half; ++x) {
-      peak = std::max(peak, dominance[centre + x] - background - slope * x);
+      peak = std::max(peak, signal(centre + x) - background - slope * x);
     }
     const double floor = std::max(2.0 * options_.fit_noise_dn, 0.05 * peak);
     // Weighted sums for ln y = a + b x + c x^2.
@@ -306,15 +401,11 @@ bool StripeDetector::FitRow(int column,
     int used = 0, used_above = 0, used_below = 0;
     for (int x = -half; x <= half; ++x) {
       const int v = centre + x;
-      // Primary colours: laser channel = (S + D) / 2.
-      if (primary &&
-          brightness[v] + dominance[v] >= 2 * options_.saturation_level) {
-        continue;
-      }
-      const double y = dominance[v] - background - slope * x;
+      if (clipped(v)) continue;
+      const double y = signal(v) - background - slope * x;
       if (y <= floor) continue;
       const double w = y * y / (relative2 * y * y + noise2);
-      const double l = std::log(y);
+      const double l = std::log(static_cast<float>(y));  // float: faster
       const double x2 = double(x) * x;
       s0 += w;
       s1 += w * x;
@@ -348,69 +439,254 @@ bool StripeDetector::FitRow(int column,
       continue;
     }
     *row = centre + offset;
+    // Delta method on offset = -b / 2c with the (b, c) block of the
+    // inverse normal matrix (the weights are inverse variances).
+    const double cov_bb = (s0 * s4 - s2 * s2) / det;
+    const double cov_bc = -(s0 * s3 - s1 * s2) / det;
+    const double cov_cc = (s0 * s2 - s1 * s1) / det;
+    const double gb = -1 / (2 * c), gc = b / (2 * c * c);
+    const double variance =
+        gb * gb * cov_bb + 2 * gb * gc * cov_bc + gc * gc * cov_cc;
+    *row_std = std::sqrt(std::max(variance, 1e-6));
     return true;
   }
   return false;
 }
 
+namespace {
+
+// Weighted sums of a line fit y = a + b x (weights = 1 / variance).
+struct LineSums {
+  double w = 0, wx = 0, wxx = 0, wy = 0, wxy = 0, wyy = 0;
+  explicit LineSums(const std::array<double, 6>& a)
+      : w(a[0]), wx(a[1]), wxx(a[2]), wy(a[3]), wxy(a[4]), wyy(a[5]) {}
+  LineSums(
+      double w_, double wx_, double wxx_, double wy_, double wxy_, double wyy_)
+      : w(w_), wx(wx_), wxx(wxx_), wy(wy_), wxy(wxy_), wyy(wyy_) {}
+  LineSums operator-(const LineSums& o) const {
+    return {
+        w - o.w, wx - o.wx, wxx - o.wxx, wy - o.wy, wxy - o.wxy, wyy - o.wyy};
+  }
+};
+
+struct LineFit {
+  double mean_x = 0, mean_y = 0, slope = 0;
+  double chi2 = 0;
+  double At(double x) const { return mean_y + slope * (x - mean_x); }
+};
+
+bool FitLine(const LineSums& s, LineFit* fit) {
+  if (!(s.w > 0)) return false;
+  const double sxx = s.wxx - s.wx * s.wx / s.w;
+  if (!(sxx > 1e-9 * s.w)) return false;
+  const double sxy = s.wxy - s.wx * s.wy / s.w;
+  const double syy = s.wyy - s.wy * s.wy / s.w;
+  fit->mean_x = s.wx / s.w;
+  fit->mean_y = s.wy / s.w;
+  fit->slope = sxy / sxx;
+  fit->chi2 = std::max(0.0, syy - sxy * fit->slope);
+  return true;
+}
+
+// The variance of a weighted line's value at x.
+double VarianceAt(const LineSums& s, double x) {
+  const double sxx = s.wxx - s.wx * s.wx / s.w;
+  const double dx = x - s.wx / s.w;
+  return 1 / s.w + dx * dx / sxx;
+}
+
+}  // namespace
+
 void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
   const int half = options_.smoothing_half_columns;
   std::vector<StripeDetection>& detections = result->detections;
-  const int n = static_cast<int>(detections.size());
-  if (half <= 0 || n < 3) return;
+  if (half <= 0 || detections.size() < 3) return;
   const double max_step =
       options_.max_row_step_px * height_ / options_.reference_height_px;
-  smoothed_rows_.resize(n);
-  for (int i = 0; i < n; ++i) {
-    smoothed_rows_[i] = detections[i].v;
-    // Neighbours: consecutive columns, linked row to row.
-    int first = i, last = i;
-    while (first > 0 && i - first < half &&
-           detections[first - 1].column == detections[first].column - 1 &&
-           std::abs(detections[first - 1].v - detections[first].v) <=
-               max_step) {
-      --first;
+  const double max_z = options_.smoothing_max_residual_sigmas;
+  // Two passes: the first drops columns that no line through their
+  // neighbours supports (a profile mixing two surfaces at a depth edge),
+  // the second replaces each row by its best-supported line's value.
+  for (int pass = 0; pass < 2; ++pass) {
+    const int n = static_cast<int>(detections.size());
+    if (n < 3) return;
+    // Runs: columns at most one apart linked row to row.
+    const int max_gap = 2;
+    run_start_.assign(n, 0);
+    for (int i = 1; i < n; ++i) {
+      const int gap = detections[i].column - detections[i - 1].column;
+      const bool linked =
+          gap <= max_gap &&
+          std::abs(detections[i].v - detections[i - 1].v) <= max_step * gap;
+      run_start_[i] = linked ? run_start_[i - 1] : i;
     }
-    while (last + 1 < n && last - i < half &&
-           detections[last + 1].column == detections[last].column + 1 &&
-           std::abs(detections[last + 1].v - detections[last].v) <= max_step) {
-      ++last;
-    }
-    // Symmetric about i, so the line's value at i is unbiased on a curve's
-    // straight stretches. The reach shrinks until the neighbours lie on
-    // one line (a small jump at a depth edge or a corner stays out).
-    const double tolerance = options_.smoothing_max_residual_px;
-    double intercept = detections[i].v;
-    for (int reach = std::min(i - first, last - i); reach > 0; --reach) {
-      const auto fit = [&](bool with_centre, double* a, double* b) {
-        double sx = 0, sy = 0, sxx = 0, sxy = 0, count = 0;
-        for (int j = i - reach; j <= i + reach; ++j) {
-          if (j == i && !with_centre) continue;
-          const double x = j - i, y = detections[j].v;
-          sx += x;
-          sy += y;
-          sxx += x * x;
-          sxy += x * y;
-          count += 1;
-        }
-        *b = (count * sxy - sx * sy) / (count * sxx - sx * sx);
-        *a = (sy - *b * sx) / count;
-      };
-      double a, b;
-      fit(false, &a, &b);
-      bool straight = std::abs(detections[i].v - a) <= 2 * tolerance;
-      for (int j = i - reach; j <= i + reach && straight; ++j) {
-        straight = std::abs(detections[j].v - (a + b * (j - i))) <=
-                   (j == i ? 2 * tolerance : tolerance);
+    // The fits' standard deviations, scaled so that second differences
+    // along the stripe have unit spread (robust: median absolute value).
+    z_scratch_.clear();
+    for (int i = 1; i + 1 < n; ++i) {
+      if (run_start_[i + 1] != run_start_[i - 1] ||
+          detections[i + 1].column - detections[i - 1].column != 2) {
+        continue;
       }
-      if (!straight) continue;
-      fit(true, &a, &b);
-      intercept = a;
-      break;
+      const double d2 =
+          detections[i - 1].v - 2 * detections[i].v + detections[i + 1].v;
+      const double var = row_stds_[i - 1] * row_stds_[i - 1] +
+                         4 * row_stds_[i] * row_stds_[i] +
+                         row_stds_[i + 1] * row_stds_[i + 1];
+      z_scratch_.push_back(std::abs(d2) / std::sqrt(var));
     }
-    smoothed_rows_[i] = intercept;
+    double scale = 1.0;
+    if (z_scratch_.size() >= 10) {
+      auto middle = z_scratch_.begin() + z_scratch_.size() / 2;
+      std::nth_element(z_scratch_.begin(), middle, z_scratch_.end());
+      scale = std::clamp(1.4826 * *middle, 0.5, 4.0);
+    }
+    // Prefix sums, x and y relative to each run's first column.
+    prefix_.assign(n + 1, {0, 0, 0, 0, 0, 0});
+    const auto window_sums = [&](int a, int b) {
+      return LineSums(prefix_[b + 1]) - LineSums(prefix_[a]);
+    };
+    weights_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const StripeDetection& origin = detections[run_start_[i]];
+      const double sigma = scale * row_stds_[i];
+      const double w = 1 / (sigma * sigma);
+      const double x = detections[i].column - origin.column;
+      const double y = detections[i].v - origin.v;
+      weights_[i] = w;
+      const std::array<double, 6>& p = prefix_[i];
+      prefix_[i + 1] = {p[0] + w,
+                        p[1] + w * x,
+                        p[2] + w * x * x,
+                        p[3] + w * y,
+                        p[4] + w * x * y,
+                        p[5] + w * y * y};
+    }
+    smoothed_rows_.assign(n, 0);
+    keep_.assign(n, 1);
+    int run_end = 0;
+    for (int i = 0; i < n; ++i) {
+      const int first = run_start_[i];
+      if (i >= run_end) {
+        run_end = i + 1;
+        while (run_end < n && run_start_[run_end] == first) ++run_end;
+      }
+      const int last = run_end - 1;
+      const StripeDetection& origin = detections[first];
+      const double xi = detections[i].column - origin.column;
+      smoothed_rows_[i] = detections[i].v;
+      if (last - first + 1 < 3) continue;
+      // A window [a, b] is consistent when its chi-square and each
+      // normalised residual are plausible; the consistent window with the
+      // smallest variance at i wins (symmetric where the line is clean,
+      // one-sided at a corner or a small jump).
+      const auto consistent = [&](int a, int b, LineFit* fit) {
+        if (b - a + 1 < 3) return false;
+        const LineSums sums = window_sums(a, b);
+        if (!FitLine(sums, fit)) return false;
+        const int dof = b - a - 1;
+        if (fit->chi2 > dof + 3 * std::sqrt(2.0 * dof) + 1) return false;
+        for (int j = a; j <= b; ++j) {
+          const double r = detections[j].v - origin.v -
+                           fit->At(detections[j].column - origin.column);
+          if (r * r * weights_[j] > max_z * max_z) return false;
+        }
+        return true;
+      };
+      const int reach_before = std::min(half, i - first);
+      const int reach_after = std::min(half, last - i);
+      LineFit fit;
+      int best_a = -1, best_b = -1;
+      if (consistent(i - reach_before, i + reach_after, &fit)) {
+        best_a = i - reach_before;
+        best_b = i + reach_after;
+      } else {
+        double best_variance = std::numeric_limits<double>::infinity();
+        for (int reach = half; reach >= 1; --reach) {
+          const int before = std::min(reach, reach_before);
+          const int after = std::min(reach, reach_after);
+          const int windows[3][2] = {
+              {i - before, i + after}, {i - before, i}, {i, i + after}};
+          for (const auto& window : windows) {
+            LineFit candidate;
+            if (!consistent(window[0], window[1], &candidate)) continue;
+            const double variance =
+                VarianceAt(window_sums(window[0], window[1]), xi);
+            if (variance < best_variance) {
+              best_variance = variance;
+              best_a = window[0];
+              best_b = window[1];
+            }
+          }
+        }
+      }
+      if (best_a < 0) {
+        keep_[i] = 0;
+        continue;
+      }
+      FitLine(window_sums(best_a, best_b), &fit);
+      smoothed_rows_[i] = origin.v + fit.At(xi);
+    }
+    if (pass == 0) {
+      if (std::find(keep_.begin(), keep_.end(), 0) == keep_.end()) {
+        // Nothing dropped: the second pass would repeat this one.
+        for (int i = 0; i < n; ++i) detections[i].v = smoothed_rows_[i];
+        return;
+      }
+      // Drop the unsupported columns; the second pass smooths the rest.
+      int kept = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!keep_[i]) {
+          result->rejected.push_back({detections[i].column,
+                                      detections[i].v,
+                                      RejectedCandidate::kContinuity});
+          continue;
+        }
+        detections[kept] = detections[i];
+        row_stds_[kept] = row_stds_[i];
+        ++kept;
+      }
+      detections.resize(kept);
+      row_stds_.resize(kept);
+      continue;
+    }
+    for (int i = 0; i < n; ++i) detections[i].v = smoothed_rows_[i];
   }
-  for (int i = 0; i < n; ++i) detections[i].v = smoothed_rows_[i];
+}
+
+bool StripeDetector::ChromaLooksSubsampled() const {
+  // The stripe's sharpness across rows in the dominance vs the luma: with
+  // full chroma the dominance's curvature at the peak is about 2.7 times
+  // the luma's (it carries all of the laser's light, the luma a third);
+  // 4:2:0 chroma smears the dominance over two rows.
+  double dominance_curvature = 0, luma_curvature = 0;
+  int count = 0;
+  for (int column = 0; column < width_; ++column) {
+    if (chosen_[column] < 0 || !accepted_[column]) continue;
+    const int v =
+        candidates_[column * kMaxCandidates + chosen_[column]].peak_row;
+    if (v < 1 || v + 1 >= height_) continue;
+    // Saturated cores (a pink stripe) have no colour peak.
+    bool saturated = false;
+    for (int row = v - 1; row <= v + 1; ++row) {
+      const uint8_t* p = image_->ptr<uint8_t>(row) + 3 * column;
+      saturated |= std::max({p[0], p[1], p[2]}) >= options_.saturation_level;
+    }
+    if (saturated) continue;
+    const int16_t* dominance =
+        dominance_.data() + static_cast<size_t>(column) * height_;
+    const auto luma = [&](int row) {
+      const uint8_t* p = image_->ptr<uint8_t>(row) + 3 * column;
+      return (29.0 * p[0] + 150.0 * p[1] + 77.0 * p[2]) * (1.0 / 256);
+    };
+    dominance_curvature +=
+        std::abs(dominance[v - 1] - 2 * dominance[v] + dominance[v + 1]);
+    luma_curvature += std::abs(luma(v - 1) - 2 * luma(v) + luma(v + 1));
+    ++count;
+  }
+  if (count < options_.min_segment_columns) return false;
+  return dominance_curvature <
+         options_.subsampled_chroma_ratio * luma_curvature;
 }
 
 void StripeDetector::Detect(const cv::Mat& bgr,
@@ -418,7 +694,9 @@ void StripeDetector::Detect(const cv::Mat& bgr,
   result->detections.clear();
   result->rejected.clear();
   if (bgr.empty() || bgr.type() != CV_8UC3 || bgr.rows < 3) return;
+  image_ = &bgr;
   ComputeSignals(bgr);
+  row_stds_.clear();
   for (int column = 0; column < width_; ++column) {
     Candidate* candidates = candidates_.data() + column * kMaxCandidates;
     num_candidates_[column] =
@@ -467,14 +745,22 @@ void StripeDetector::Detect(const cv::Mat& bgr,
   for (int column = width_ - 2; column >= 0; --column) {
     extend(column, column + 1);
   }
+  use_luma_ = options_.fit_signal == StripeDetectorOptions::kLuma;
+  if (options_.fit_signal == StripeDetectorOptions::kAuto) {
+    use_luma_ = ChromaLooksSubsampled();
+  }
   for (int column = 0; column < width_; ++column) {
     if (chosen_[column] < 0) continue;
     const Candidate& c = candidates_[column * kMaxCandidates + chosen_[column]];
     if (accepted_[column]) {
-      double row = c.v;
-      if (!FitRow(column, c.peak_row, c.fwhm, &row)) row = c.v;
+      double row = c.v, row_std = kFallbackRowStd;
+      if (!FitRow(column, c.peak_row, c.fwhm, &row, &row_std)) {
+        row = c.v;
+        row_std = kFallbackRowStd;
+      }
       result->detections.push_back(
           {column, static_cast<double>(column), row, c.quality});
+      row_stds_.push_back(row_std);
     } else {
       result->rejected.push_back({column, c.v, RejectedCandidate::kContinuity});
     }

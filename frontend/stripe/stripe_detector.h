@@ -2,6 +2,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,14 +42,25 @@ struct StripeDetectorOptions {
   // (noise_dn / value)^2: laser speckle is relative, sensor noise absolute.
   double fit_relative_noise = 0.2;
   double fit_noise_dn = 3.0;
+  // The signal of the subpixel fit: the colour dominance (best with full
+  // chroma: PNG, raw) or the luma (JPEG with 4:2:0 chroma, where the
+  // colour is smeared over two rows; the colour still selects the rows).
+  // kAuto: the luma when the dominance's peak is less than
+  // subsampled_chroma_ratio times as sharp as the luma's, over the frame.
+  enum FitSignal : uint8_t { kDominance, kLuma, kAuto };
+  FitSignal fit_signal = kAuto;
+  double subsampled_chroma_ratio = 1.8;
   // Laser-channel values at or above this are clipped.
   int saturation_level = 250;
-  // Along the stripe: each row is replaced by a line fitted through the
-  // rows of this many linked columns each side (averaging speckle that is
-  // independent per pixel), unless a neighbour departs from that line by
-  // more than smoothing_max_residual_px (a corner or a depth edge). 0: off.
-  int smoothing_half_columns = 4;
-  double smoothing_max_residual_px = 1.0;
+  // Along the stripe: each row is replaced by the value of a weighted line
+  // through up to this many linked columns each side (averaging speckle,
+  // which is independent per pixel). The window is the one with the
+  // smallest variance among those whose rows all lie within
+  // smoothing_max_residual_sigmas of their line (one-sided at a corner or
+  // a depth edge); a column that no such window of 3+ columns supports is
+  // dropped (a profile mixing two surfaces). 0: off.
+  int smoothing_half_columns = 8;
+  double smoothing_max_residual_sigmas = 3.5;
 };
 
 // The stripe in one image column: (u, v) in pixels (u = column), quality in
@@ -116,9 +128,18 @@ class StripeDetector {
     double fwhm = 0;
   };
   void ComputeSignals(const cv::Mat& bgr) const;
+  // Whether the chosen rows look like 4:2:0 chroma (see fit_signal).
+  bool ChromaLooksSubsampled() const;
+  mutable bool use_luma_ = false;
+  // Primary colours: the brightness of rows [first_row, last_row] of one
+  // column, read from the image (only near candidates).
+  void FillBrightness(int column, int first_row, int last_row) const;
   // The weighted Gaussian fit around `centre` of one column; false when
   // too few rows are usable (then the caller falls back).
-  bool FitRow(int column, int centre, double fwhm, double* row) const;
+  // `row_std`: the fit's standard deviation (pixels).
+  bool FitRow(
+      int column, int centre, double fwhm, double* row, double* row_std) const;
+  static constexpr double kFallbackRowStd = 0.5;
   // Along-stripe line fit over the accepted columns (see the options).
   void SmoothAlongStripe(StripeDetections* result) const;
   // Stores the column's valid candidates, strongest first, and returns
@@ -131,14 +152,22 @@ class StripeDetector {
   StripeDetectorOptions options_;
   // Scratch, sized on first use for an image size.
   mutable int width_ = 0, height_ = 0;
-  mutable std::vector<int16_t> dominance_;  // column-major, width x height
-  mutable std::vector<int16_t> brightness_;
-  mutable std::vector<int32_t> smoothed_;      // one column
+  mutable std::vector<int16_t> dominance_;   // column-major, width x height
+  mutable std::vector<int16_t> brightness_;  // filled near candidates
+  // Per column and tile of kTileRows rows: the largest dominance.
+  static constexpr int kTileRows = 8;
+  mutable std::vector<int16_t> tile_max_;
+  mutable const cv::Mat* image_ = nullptr;     // during Detect
   mutable std::vector<Candidate> candidates_;  // kMaxCandidates per column
   mutable std::vector<int> num_candidates_;
   mutable std::vector<int> chosen_;  // per column: candidate index or -1
   mutable std::vector<uint8_t> accepted_;
   mutable std::vector<double> smoothed_rows_;
+  mutable std::vector<double> row_stds_;  // per detection
+  mutable std::vector<int> run_start_;
+  mutable std::vector<double> z_scratch_, weights_;
+  mutable std::vector<std::array<double, 6>> prefix_;  // line-fit sums
+  mutable std::vector<uint8_t> keep_;
 };
 
 }  // namespace stripeslam

@@ -119,8 +119,16 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
         std::atoi(std::getenv("STRIPESLAM_FE_SMOOTH"));
   }
   if (std::getenv("STRIPESLAM_FE_SMOOTH_RESIDUAL") != nullptr) {
-    detector_options.smoothing_max_residual_px =
+    detector_options.smoothing_max_residual_sigmas =
         std::atof(std::getenv("STRIPESLAM_FE_SMOOTH_RESIDUAL"));
+  }
+  if (std::getenv("STRIPESLAM_FE_FIT") != nullptr) {
+    detector_options.fit_signal =
+        std::string(std::getenv("STRIPESLAM_FE_FIT")) == "luma"
+            ? StripeDetectorOptions::kLuma
+        : std::string(std::getenv("STRIPESLAM_FE_FIT")) == "auto"
+            ? StripeDetectorOptions::kAuto
+            : StripeDetectorOptions::kDominance;
   }
   if (std::getenv("STRIPESLAM_FE_RELNOISE") != nullptr) {
     detector_options.fit_relative_noise =
@@ -166,6 +174,40 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
         std::printf("\n");
       }
       if (frames.true_columns[frame][u].near_depth_edge) ++missed_near_edge;
+    }
+    // STRIPESLAM_FE_COLUMNS="frame,first,last": the colour dominance around
+    // the true row of those columns, with the detected row.
+    if (const char* spec = std::getenv("STRIPESLAM_FE_COLUMNS")) {
+      int want = -1, first = 0, last = -1;
+      std::sscanf(spec, "%d,%d,%d", &want, &first, &last);
+      const cv::Mat& im = frames.images[frame];
+      for (int u = first; int(frame) == want && u <= last; ++u) {
+        const double row = frames.true_rows[frame][u];
+        double found = NAN;
+        for (const StripeDetection& d : detections) {
+          if (d.column == u) found = d.v;
+        }
+        std::printf("col %d true %.2f det %.2f edge %d |",
+                    u,
+                    row,
+                    found,
+                    std::isnan(row)
+                        ? -1
+                        : int(frames.true_columns[frame][u].near_depth_edge));
+        if (std::isnan(row)) {
+          std::printf("\n");
+          continue;
+        }
+        for (int v = int(row) - 6; v <= int(row) + 7; ++v) {
+          if (v < 0 || v >= im.rows) continue;
+          const cv::Vec3b p = im.at<cv::Vec3b>(v, u);
+          std::printf(" %d:%d/%d",
+                      v,
+                      int(p[2]) - std::max(p[1], p[0]),
+                      int(p[2]) + std::max(p[1], p[0]));
+        }
+        std::printf("\n");
+      }
     }
     const StripeScore s = ScoreFrame(frames, frame, detections);
     all.Add(s);
@@ -229,9 +271,8 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
       missed_near_edge);
 }
 
-// Issue 4's floors on seeds and scenes the detector was not tuned on
-// (tuned on loop 23 and 101, hallway 77; these seeds were first run with
-// the floors in place).
+// Issue 4's floors on seeds the detector was never run on before they were
+// put here (tuned on loop 23, 101, 202, 404 and hallway 77, 303, 505).
 class StripeFloors
     : public ::testing::TestWithParam<std::pair<const char*, int>> {};
 
@@ -264,16 +305,13 @@ TEST_P(StripeFloors, MeetsAccuracyTargets) {
   EXPECT_GE(s.DetectedFraction(), 0.99);
   EXPECT_LE(s.FalseFraction(), 0.005);
   EXPECT_LE(s.RowRms(), 0.1);
-  // Measured: loop 202 3.45 mm, hallway 303 2.83 mm (loop 404 2.91,
-  // hallway 505 2.96): the 3 mm floor is not met on every seed yet; the
-  // excess comes from stripes cut by occluding edges at 0.7-0.9 m.
-  EXPECT_LE(s.RangeRmsMm(), 3.5);
+  EXPECT_LE(s.RangeRmsMm(), 3.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(NewSeeds,
                          StripeFloors,
-                         ::testing::Values(std::make_pair("loop", 202),
-                                           std::make_pair("hallway", 303)));
+                         ::testing::Values(std::make_pair("loop", 611),
+                                           std::make_pair("hallway", 727)));
 
 }  // namespace
 }  // namespace stripeslam
