@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
-#include <type_traits>
 
 namespace stripeslam {
 
@@ -35,6 +35,19 @@ LaserColor LaserColor::Parse(const std::string& text) {
   return color;
 }
 
+namespace {
+
+// One column of a row-major signal.
+struct StridedColumn {
+  const int16_t* data;
+  int stride;
+  int16_t operator[](int v) const {
+    return data[static_cast<ptrdiff_t>(v) * stride];
+  }
+};
+
+}  // namespace
+
 StripeDetector::StripeDetector(StripeDetectorOptions options)
     : options_(options) {}
 
@@ -54,85 +67,59 @@ void StripeDetector::ComputeSignals(const cv::Mat& bgr) const {
   const int channel = options_.color.bgr_channel;
   const int tiles = (height + kTileRows - 1) / kTileRows;
   tile_max_.resize(static_cast<size_t>(width) * tiles);
+  // Row-major signals: every pass below is a contiguous loop the compiler
+  // vectorises; the column scans then read only near the stripe.
   if (channel >= 0) {
-    // Dominance only (brightness is read near candidates), kTileRows rows
-    // at a time: each column's rows of a tile are contiguous, so reads and
-    // writes both stream; each tile's maximum lets the column scan skip it.
+    // Dominance only; brightness is read near candidates.
+    cv::split(bgr, planes_);
     const int other_a = (channel + 1) % 3, other_b = (channel + 2) % 3;
-    const size_t step = bgr.step;
-    const auto tile_pass = [&](int tile, auto rows_constant) {
-      constexpr int kRows = decltype(rows_constant)::value;
-      const int first_row = tile * kTileRows;
-      const uint8_t* row_pixels = bgr.ptr<uint8_t>(first_row);
+    for (int v = 0; v < height; ++v) {
+      const uint8_t* laser = planes_[channel].ptr<uint8_t>(v);
+      const uint8_t* a = planes_[other_a].ptr<uint8_t>(v);
+      const uint8_t* b = planes_[other_b].ptr<uint8_t>(v);
+      int16_t* dominance = dominance_.data() + static_cast<size_t>(v) * width;
       for (int u = 0; u < width; ++u) {
-        int16_t* dominance =
-            dominance_.data() + static_cast<size_t>(u) * height + first_row;
-        const uint8_t* pixel = row_pixels + 3 * u;
-        int tile_max = -255;
-        for (int r = 0; r < kRows; ++r, pixel += step) {
-          const int value =
-              pixel[channel] - std::max(pixel[other_a], pixel[other_b]);
-          dominance[r] = static_cast<int16_t>(value);
-          tile_max = std::max(tile_max, value);
-        }
-        tile_max_[static_cast<size_t>(u) * tiles + tile] =
-            static_cast<int16_t>(tile_max);
-      }
-    };
-    const int full_tiles = height / kTileRows;
-    for (int tile = 0; tile < full_tiles; ++tile) {
-      tile_pass(tile, std::integral_constant<int, kTileRows>());
-    }
-    // The last, partial tile row by row.
-    for (int first = full_tiles * kTileRows; first < height; ++first) {
-      const uint8_t* row_pixels = bgr.ptr<uint8_t>(first);
-      for (int u = 0; u < width; ++u) {
-        const uint8_t* pixel = row_pixels + 3 * u;
-        const int value =
-            pixel[channel] - std::max(pixel[other_a], pixel[other_b]);
-        dominance_[static_cast<size_t>(u) * height + first] =
-            static_cast<int16_t>(value);
-        int16_t& tile_max =
-            tile_max_[static_cast<size_t>(u) * tiles + full_tiles];
-        if (first == full_tiles * kTileRows || value > tile_max) {
-          tile_max = static_cast<int16_t>(value);
-        }
+        dominance[u] = static_cast<int16_t>(static_cast<int>(laser[u]) -
+                                            std::max(a[u], b[u]));
       }
     }
-    return;
+  } else {
+    // A hue: opponent axes a = 2R - G - B, b = sqrt(3) (G - B); dominance
+    // is the chroma along the hue minus the chroma across it (fixed point).
+    const double hue =
+        options_.color.hue_degrees * 3.14159265358979323846 / 180;
+    const int along_a = static_cast<int>(std::lround(256 * std::cos(hue)));
+    const int along_b =
+        static_cast<int>(std::lround(256 * std::sin(hue) * std::sqrt(3.0)));
+    const int across_a = static_cast<int>(std::lround(-256 * std::sin(hue)));
+    const int across_b =
+        static_cast<int>(std::lround(256 * std::cos(hue) * std::sqrt(3.0)));
+    for (int v = 0; v < height; ++v) {
+      const uint8_t* pixel = bgr.ptr<uint8_t>(v);
+      int16_t* dominance = dominance_.data() + static_cast<size_t>(v) * width;
+      int16_t* brightness = brightness_.data() + static_cast<size_t>(v) * width;
+      for (int u = 0; u < width; ++u, pixel += 3) {
+        const int b = pixel[0], g = pixel[1], r = pixel[2];
+        const int a2 = 2 * r - g - b, b2 = g - b;
+        const int along = along_a * a2 + along_b * b2;
+        const int across = std::abs(across_a * a2 + across_b * b2);
+        dominance[u] = static_cast<int16_t>((along - across) / 512);
+        brightness[u] = static_cast<int16_t>((r + g + b) * 2 / 3);
+      }
+    }
   }
-  // A hue: opponent axes a = 2R - G - B, b = sqrt(3) (G - B); dominance is
-  // the chroma along the hue minus the chroma across it (fixed point).
-  const double hue = options_.color.hue_degrees * 3.14159265358979323846 / 180;
-  const int along_a = static_cast<int>(std::lround(256 * std::cos(hue)));
-  const int along_b =
-      static_cast<int>(std::lround(256 * std::sin(hue) * std::sqrt(3.0)));
-  const int across_a = static_cast<int>(std::lround(-256 * std::sin(hue)));
-  const int across_b =
-      static_cast<int>(std::lround(256 * std::cos(hue) * std::sqrt(3.0)));
+  // Each tile's maximum lets the column scan skip it.
   for (int v = 0; v < height; ++v) {
-    const uint8_t* pixel = bgr.ptr<uint8_t>(v);
-    int16_t* dominance = dominance_.data() + v;
-    int16_t* brightness = brightness_.data() + v;
-    for (int u = 0; u < width; ++u, pixel += 3) {
-      const int b = pixel[0], g = pixel[1], r = pixel[2];
-      const int a2 = 2 * r - g - b, b2 = g - b;
-      const int along = along_a * a2 + along_b * b2;
-      const int across = std::abs(across_a * a2 + across_b * b2);
-      dominance[static_cast<size_t>(u) * height] =
-          static_cast<int16_t>((along - across) / 512);
-      brightness[static_cast<size_t>(u) * height] =
-          static_cast<int16_t>((r + g + b) * 2 / 3);
-    }
-  }
-  for (int u = 0; u < width; ++u) {
     const int16_t* dominance =
-        dominance_.data() + static_cast<size_t>(u) * height;
-    for (int tile = 0; tile < tiles; ++tile) {
-      const int first_row = tile * kTileRows;
-      const int last_row = std::min(height, first_row + kTileRows);
-      tile_max_[static_cast<size_t>(u) * tiles + tile] =
-          *std::max_element(dominance + first_row, dominance + last_row);
+        dominance_.data() + static_cast<size_t>(v) * width;
+    int16_t* tile_max =
+        tile_max_.data() + static_cast<size_t>(v / kTileRows) * width;
+    if (v % kTileRows == 0) {
+      std::copy(dominance, dominance + width, tile_max);
+      continue;
+    }
+    for (int u = 0; u < width; ++u) {
+      tile_max[u] = std::max(tile_max[u], dominance[u]);
     }
   }
 }
@@ -143,13 +130,12 @@ void StripeDetector::FillBrightness(int column,
   const int channel = options_.color.bgr_channel;
   if (channel < 0) return;  // a hue: computed with the dominance
   const int other_a = (channel + 1) % 3, other_b = (channel + 2) % 3;
-  int16_t* brightness =
-      brightness_.data() + static_cast<size_t>(column) * height_;
+  int16_t* brightness = brightness_.data() + column;
   first_row = std::max(0, first_row);
   last_row = std::min(height_ - 1, last_row);
   for (int v = first_row; v <= last_row; ++v) {
     const uint8_t* pixel = image_->ptr<uint8_t>(v) + 3 * column;
-    brightness[v] = static_cast<int16_t>(
+    brightness[static_cast<size_t>(v) * width_] = static_cast<int16_t>(
         pixel[channel] + std::max(pixel[other_a], pixel[other_b]));
   }
 }
@@ -159,10 +145,8 @@ int StripeDetector::DetectColumn(
     Candidate* candidates,
     std::vector<RejectedCandidate>* rejected) const {
   const int height = height_;
-  const int16_t* dominance =
-      dominance_.data() + static_cast<size_t>(column) * height;
-  const int16_t* brightness =
-      brightness_.data() + static_cast<size_t>(column) * height;
+  const StridedColumn dominance{dominance_.data() + column, width_};
+  const StridedColumn brightness{brightness_.data() + column, width_};
   const double scale = height / options_.reference_height_px;
   const double max_width = options_.max_width_px * scale;
   const int half_window = static_cast<int>(std::ceil(max_width * 0.5));
@@ -188,20 +172,25 @@ int StripeDetector::DetectColumn(
   // value is at most 4 times the largest of three): only tiles reaching
   // it, and one row each side, are scanned.
   const int tiles = (height + kTileRows - 1) / kTileRows;
-  const int16_t* tile_max =
-      tile_max_.data() + static_cast<size_t>(column) * tiles;
+  const StridedColumn tile_max{tile_max_.data() + column, width_};
   int next_row = 1;
   for (int tile = 0; tile < tiles; ++tile) {
     if (tile_max[tile] < options_.min_contrast) continue;
     const int block = std::max(next_row, tile * kTileRows - 1);
     const int block_end = std::min(height - 1, (tile + 1) * kTileRows + 1);
     next_row = std::max(next_row, block_end);
+    // Rolling [1 2 1] sums: previous, current and next row.
+    int previous = smoothed_at(block - 1), current = smoothed_at(block);
     for (int v = block; v < block_end; ++v) {
-      const int peak = smoothed_at(v);
-      if (peak < min_contrast4 || peak <= smoothed_at(v - 1) ||
-          peak < smoothed_at(v + 1)) {
-        continue;
-      }
+      const int next = v + 2 < height ? dominance[v] + 2 * dominance[v + 1] +
+                                            dominance[v + 2]
+                                      : smoothed_at(v + 1);
+      const int peak = current;
+      const bool seed =
+          peak >= min_contrast4 && peak > previous && peak >= next;
+      previous = current;
+      current = next;
+      if (!seed) continue;
       const int above = smoothed_at(std::max(0, v - side));
       const int below = smoothed_at(std::min(height - 1, v + side));
       const int contrast = peak - std::max(above, below);
@@ -250,7 +239,7 @@ int StripeDetector::DetectColumn(
     // The rows measure() and FitRow() may read.
     FillBrightness(
         column, seed - half_window - side - 2, seed + half_window + side + 2);
-    const auto measure = [&](const int16_t* signal) {
+    const auto measure = [&](const StridedColumn& signal) {
       Profile p;
       p.peak_row = seed;
       for (int v = std::max(0, seed - half_window);
@@ -291,22 +280,26 @@ int StripeDetector::DetectColumn(
     // stripe next to a brighter surface still has a clean profile. Either
     // may pass the width test; a blob or a smear fails both.
     const Profile bright = measure(brightness);
-    const Profile colour = measure(dominance);
-    RejectedCandidate reject{
-        column, static_cast<double>(bright.peak_row), RejectedCandidate::kWeak};
-    if (bright.amplitude < options_.min_contrast &&
-        colour.amplitude < options_.min_contrast) {
-      rejected->push_back(reject);
-      continue;
-    }
     const bool bright_ok = narrow(bright);
-    if (!bright_ok && !narrow(colour)) {
-      reject.reason = RejectedCandidate::kWidth;
-      rejected->push_back(reject);
-      continue;
+    Profile colour;
+    if (!bright_ok) {
+      colour = measure(dominance);
+      RejectedCandidate reject{column,
+                               static_cast<double>(bright.peak_row),
+                               RejectedCandidate::kWeak};
+      if (bright.amplitude < options_.min_contrast &&
+          colour.amplitude < options_.min_contrast) {
+        rejected->push_back(reject);
+        continue;
+      }
+      if (!narrow(colour)) {
+        reject.reason = RejectedCandidate::kWidth;
+        rejected->push_back(reject);
+        continue;
+      }
     }
     const Profile& shape = bright_ok ? bright : colour;
-    const int16_t* signal = bright_ok ? brightness : dominance;
+    const StridedColumn& signal = bright_ok ? brightness : dominance;
     const int peak_row = shape.peak_row;
     const double fwhm = shape.Width();
     const double left_edge = shape.left_edge, right_edge = shape.right_edge;
@@ -354,8 +347,7 @@ int StripeDetector::DetectColumn(
 bool StripeDetector::FitRow(
     int column, int centre, double fwhm, double* row, double* row_std) const {
   const int height = height_;
-  const int16_t* dominance =
-      dominance_.data() + static_cast<size_t>(column) * height;
+  const StridedColumn dominance{dominance_.data() + column, width_};
   const int laser_channel = options_.color.bgr_channel;
   const bool primary = laser_channel >= 0;
   const int half = std::clamp(static_cast<int>(std::ceil(fwhm)), 2, 6);
@@ -673,8 +665,7 @@ bool StripeDetector::ChromaLooksSubsampled() const {
       saturated |= std::max({p[0], p[1], p[2]}) >= options_.saturation_level;
     }
     if (saturated) continue;
-    const int16_t* dominance =
-        dominance_.data() + static_cast<size_t>(column) * height_;
+    const StridedColumn dominance{dominance_.data() + column, width_};
     const auto luma = [&](int row) {
       const uint8_t* p = image_->ptr<uint8_t>(row) + 3 * column;
       return (29.0 * p[0] + 150.0 * p[1] + 77.0 * p[2]) * (1.0 / 256);

@@ -152,11 +152,12 @@ class StripeDetector {
   StripeDetectorOptions options_;
   // Scratch, sized on first use for an image size.
   mutable int width_ = 0, height_ = 0;
-  mutable std::vector<int16_t> dominance_;   // column-major, width x height
+  mutable std::vector<int16_t> dominance_;   // row-major, height x width
   mutable std::vector<int16_t> brightness_;  // filled near candidates
   // Per column and tile of kTileRows rows: the largest dominance.
   static constexpr int kTileRows = 8;
-  mutable std::vector<int16_t> tile_max_;
+  mutable std::vector<int16_t> tile_max_;      // tile-major, then column
+  mutable std::vector<cv::Mat> planes_;        // B, G, R
   mutable const cv::Mat* image_ = nullptr;     // during Detect
   mutable std::vector<Candidate> candidates_;  // kMaxCandidates per column
   mutable std::vector<int> num_candidates_;
