@@ -86,10 +86,10 @@ struct StripeDetections {
 
 // Finds the laser stripe per image column of a BGR image, to subpixel rows.
 //
-// One pass over the pixels computes two column-major signals: the colour
-// dominance D = laser channel - max(other channels) (or the projection on
-// the laser's hue minus the off-hue chroma) and the brightness
-// S = laser channel + max(other channels). D finds candidates: local maxima
+// A row-major pass computes the colour dominance D = laser channel -
+// max(other channels) (or the projection on the laser's hue minus the
+// off-hue chroma); the brightness S = laser channel + max(other channels)
+// is read near candidates only. D finds candidates: local maxima
 // of D smoothed [1 2 1] that rise above D on both sides (so the edge of a
 // red region is not a stripe). S shapes them: a red stripe and a pink,
 // saturated one (white core, red halo: D dips in the middle, S does not)
@@ -98,11 +98,12 @@ struct StripeDetections {
 // D); profiles wider than max_width_px in both are rejected (blobs,
 // smears); so are runs of columns that do not link to enough neighbours
 // (speckle, scattered distractors). The chosen candidate's row is a
-// weighted Gaussian fit (least squares on log D above a linear background,
-// clipped rows left out; 3-point or half-maximum midpoint as fallback),
-// then a line fit along the stripe over up to smoothing_half_columns
-// linked columns each side (averages speckle, which is independent per
-// pixel; the reach shrinks at jumps and corners).
+// weighted Gaussian fit (least squares on the log of D, or of the luma for
+// 4:2:0 JPEG, above a linear background, clipped rows left out; 3-point or
+// half-maximum midpoint as fallback) with its variance, then a weighted
+// line along the stripe over up to smoothing_half_columns linked columns
+// each side (averages speckle, which is independent per pixel; one-sided
+// at corners and depth edges; columns no line supports are dropped).
 //
 // Reuses internal buffers: one detector per thread.
 class StripeDetector {
