@@ -108,18 +108,21 @@ void StripeDetector::ComputeSignals(const cv::Mat& bgr) const {
       }
     }
   }
-  // Each tile's maximum lets the column scan skip it.
-  for (int v = 0; v < height; ++v) {
-    const int16_t* dominance =
-        dominance_.data() + static_cast<size_t>(v) * width;
+  // Each tile's largest [1 2 1]-smoothed dominance (rows 1 to height - 2,
+  // where seeds are looked for) lets the column scan skip it.
+  std::fill(
+      tile_max_.begin(), tile_max_.end(), std::numeric_limits<int16_t>::min());
+  for (int v = 1; v + 1 < height; ++v) {
+    const int16_t* above =
+        dominance_.data() + static_cast<size_t>(v - 1) * width;
+    const int16_t* centre = above + width;
+    const int16_t* below = centre + width;
     int16_t* tile_max =
         tile_max_.data() + static_cast<size_t>(v / kTileRows) * width;
-    if (v % kTileRows == 0) {
-      std::copy(dominance, dominance + width, tile_max);
-      continue;
-    }
     for (int u = 0; u < width; ++u) {
-      tile_max[u] = std::max(tile_max[u], dominance[u]);
+      tile_max[u] =
+          std::max(tile_max[u],
+                   static_cast<int16_t>(above[u] + 2 * centre[u] + below[u]));
     }
   }
 }
@@ -168,17 +171,13 @@ int StripeDetector::DetectColumn(
   int seed_row[kMaxCandidates];
   int seed_contrast[kMaxCandidates];
   int num_seeds = 0;
-  // A seed needs a dominance of min_contrast within one row (the smoothed
-  // value is at most 4 times the largest of three): only tiles reaching
-  // it, and one row each side, are scanned.
+  // Only tiles whose smoothed maximum reaches the threshold are scanned.
   const int tiles = (height + kTileRows - 1) / kTileRows;
   const StridedColumn tile_max{tile_max_.data() + column, width_};
-  int next_row = 1;
   for (int tile = 0; tile < tiles; ++tile) {
-    if (tile_max[tile] < options_.min_contrast) continue;
-    const int block = std::max(next_row, tile * kTileRows - 1);
-    const int block_end = std::min(height - 1, (tile + 1) * kTileRows + 1);
-    next_row = std::max(next_row, block_end);
+    if (tile_max[tile] < min_contrast4) continue;
+    const int block = std::max(1, tile * kTileRows);
+    const int block_end = std::min(height - 1, (tile + 1) * kTileRows);
     // Rolling [1 2 1] sums: previous, current and next row.
     int previous = smoothed_at(block - 1), current = smoothed_at(block);
     for (int v = block; v < block_end; ++v) {
