@@ -1,8 +1,11 @@
 #include "backend/posegraph/pose_graph_optimizer.h"
 
+#include "backend/posegraph/loop_closure_consistency.h"
 #include "backend/posegraph/pose_graph_residuals.h"
 #include "backend/solver/solver_choice.h"
 
+#include <Eigen/Eigenvalues>
+#include <ceres/covariance.h>
 #include <ceres/loss_function.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
@@ -12,7 +15,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -21,6 +26,12 @@ namespace stripeslam {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// How often the robust mode may bring one rejected loop closure back.
+constexpr int kMaxReadmissions = 2;
+// A loop closure whose leave-one-out residual covariance has a direction
+// below this fraction of its largest is untestable there (and kept).
+constexpr double kUntestable = 1e-6;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -139,6 +150,73 @@ class PoseGraphProblem {
     return out;
   }
 
+  // The Mahalanobis distance e^T (Sigma_edge + J Sigma J^T)^-1 e of each
+  // listed edge at the current poses, Sigma the marginal covariance of its
+  // two poses in the problem as it is (first order), J the Jacobian of the
+  // relative pose. Entries stay `infinity` if the covariance fails.
+  std::vector<double> MahalanobisDistances(const std::vector<size_t>& edges,
+                                           bool edges_in_problem) {
+    std::vector<double> distances(edges.size(),
+                                  std::numeric_limits<double>::infinity());
+    if (edges.empty()) return distances;
+    std::set<std::pair<const double*, const double*>> pairs;
+    const auto add_pair = [&](const double* a, const double* b) {
+      pairs.insert(a < b ? std::make_pair(a, b) : std::make_pair(b, a));
+    };
+    for (size_t e : edges) {
+      const double* a = Pose(graph_.edges[e].from);
+      const double* b = Pose(graph_.edges[e].to);
+      add_pair(a, a);
+      add_pair(b, b);
+      add_pair(a, b);
+    }
+    ceres::Covariance::Options covariance_options;
+    covariance_options.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(covariance_options);
+    const std::vector<std::pair<const double*, const double*>> blocks(
+        pairs.begin(), pairs.end());
+    if (!covariance.Compute(blocks, problem_.get())) return distances;
+    for (size_t k = 0; k < edges.size(); ++k) {
+      const PoseGraphEdge& edge = graph_.edges[edges[k]];
+      const double* a = Pose(edge.from);
+      const double* b = Pose(edge.to);
+      Eigen::Matrix<double, 6, 6> joint;
+      Eigen::Matrix3d block;
+      covariance.GetCovarianceBlock(a, a, block.data());
+      joint.topLeftCorner<3, 3>() = block.transpose();
+      covariance.GetCovarianceBlock(b, b, block.data());
+      joint.bottomRightCorner<3, 3>() = block.transpose();
+      covariance.GetCovarianceBlock(a, b, block.data());
+      joint.topRightCorner<3, 3>() = block.transpose();  // row-major out
+      joint.bottomLeftCorner<3, 3>() = block;
+      // p = [R_a^T (t_b - t_a); theta_b - theta_a].
+      const double c = std::cos(a[2]), s = std::sin(a[2]);
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      Eigen::Matrix<double, 3, 6> jacobian;
+      jacobian << -c, -s, -s * dx + c * dy, c, s, 0,  //
+          s, -c, -c * dx - s * dy, -s, c, 0,          //
+          0, 0, -1, 0, 0, 1;
+      const Eigen::Vector3d error = RelativePoseError(a, b, edge.measurement);
+      // Left out: the prediction's covariance adds to the edge's; in the
+      // problem: the residual's covariance is the edge's minus the fit's
+      // (the leave-one-out statistic, Baarda's data snooping).
+      const Eigen::Matrix3d fit = jacobian * joint * jacobian.transpose();
+      const Eigen::Matrix3d total =
+          edges_in_problem ? Eigen::Matrix3d(edge.information.inverse() - fit)
+                           : Eigen::Matrix3d(edge.information.inverse() + fit);
+      // A loop closure that nothing else constrains in some direction
+      // (leverage 1: the residual covariance vanishes there) cannot be
+      // tested; it stays. (Testing only the other directions rejected more
+      // true loop closures on manhattan: 36 against 19.)
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(total);
+      distances[k] =
+          eigen.eigenvalues()(0) <= kUntestable * eigen.eigenvalues()(2)
+              ? 0.0
+              : error.dot(total.inverse() * error);
+    }
+    return distances;
+  }
+
   double EdgeChi2At(size_t e) const {
     const PoseGraphEdge& edge = graph_.edges[e];
     const Eigen::Vector3d error =
@@ -246,8 +324,14 @@ double ChordalCost(const PoseGraph2D& graph) {
 PoseGraphReport OptimizePoseGraph(const PoseGraphOptions& options,
                                   PoseGraph2D* graph) {
   if (graph == nullptr) throw std::invalid_argument("graph is null");
-  if (!(options.inlier_probability > 0 && options.inlier_probability < 1)) {
-    throw std::invalid_argument("inlier_probability must be in (0, 1)");
+  for (double probability : {options.inlier_probability,
+                             options.readmission_probability,
+                             options.snooping_probability}) {
+    if (!(probability > 0 && probability < 1)) {
+      throw std::invalid_argument(
+          "robust probabilities (inlier, readmission, snooping) must be in "
+          "(0, 1)");
+    }
   }
   const Clock::time_point start = Clock::now();
   const ceres::Solver::Options solver_options = MakeSolverOptions(options);
@@ -299,13 +383,18 @@ PoseGraphReport OptimizePoseGraph(const PoseGraphOptions& options,
     inner.max_num_iterations = options.gnc_inner_iterations;
     inner.function_tolerance = 1e-8;
     inner.parameter_tolerance = 1e-10;
-    for (int iteration = 0; iteration < options.max_gnc_iterations;
+    const auto solve = [&] {
+      const ceres::Solver::Summary summary = problem.Solve(inner);
+      report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    };
+    // GNC on the full problem only when the initialization did not classify
+    // the loop closures (odometry or file init).
+    for (int iteration = 0; !warm && iteration < options.max_gnc_iterations;
          ++iteration) {
       for (size_t e = 0; e < num_edges; ++e) {
         if (graph->edges[e].loop_closure) problem.SetWeight(e, weights[e]);
       }
-      const ceres::Solver::Summary summary = problem.Solve(inner);
-      report.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      solve();
       ++report.gnc_iterations;
       bool binary = true, changed = false;
       for (size_t e = 0; e < num_edges; ++e) {
@@ -323,44 +412,61 @@ PoseGraphReport OptimizePoseGraph(const PoseGraphOptions& options,
       }
       mu = GncNextMu(options.robust_kernel, mu, options.gnc_mu_factor);
     }
-    // Rejection pass, then plain solves on the inliers. GNC can lock a
-    // true loop closure out early, and an edge left out of the solve looks
-    // worse than it is (its leave-one-out chi2 can be several times its
-    // chi2 in the solve), so rejected edges below readmission_factor * c2
-    // come back for one solve and are judged again by c2.
+    // The inliers of the classification, solved plainly. Then rounds of
+    // readmission and data snooping: a rejected loop closure comes back
+    // when its error is consistent with the solution's uncertainty
+    // (LoopClosureConsistency: a true loop closure that GNC dropped where
+    // the graph is weakly held has a large leave-out chi2 but a small d2),
+    // and the readmitted ones, with any loop closure whose chi2 in the solve
+    // exceeds c2, are judged by their leave-one-out Mahalanobis distance at
+    // the joint solution (which a false loop closure fitted into a floppy
+    // graph does not pass).
     std::vector<bool> rejected(num_edges, false);
-    const auto reject_above_threshold = [&] {
-      bool changed = false;
-      for (size_t e = 0; e < num_edges; ++e) {
-        if (!graph->edges[e].loop_closure || rejected[e]) continue;
-        problem.SetWeight(e, 1.0);
-        if (problem.EdgeChi2At(e) > c2) {
-          problem.RemoveEdge(e);
-          rejected[e] = changed = true;
-        }
+    std::vector<int> readmissions(num_edges, 0);
+    const double bound_c2 =
+        ChiSquaredQuantile(options.readmission_probability, 3);
+    const double snoop_c2 = ChiSquaredQuantile(options.snooping_probability, 3);
+    for (size_t e = 0; e < num_edges; ++e) {
+      if (!graph->edges[e].loop_closure) continue;
+      problem.SetWeight(e, 1.0);
+      if (weights[e] < 0.5) {
+        problem.RemoveEdge(e);
+        rejected[e] = true;
       }
-      return changed;
-    };
-    const auto solve = [&] {
-      const ceres::Solver::Summary summary = problem.Solve(inner);
-      report.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    };
-    reject_above_threshold();
-    constexpr int kReadmissionRounds = 4;
-    for (int round = 0; round < kReadmissionRounds; ++round) {
-      solve();
-      bool readmitted = false;
+    }
+    solve();
+    for (int round = 0; round < options.max_consistency_rounds; ++round) {
+      // Batch readmission by the path bound (jointly: loop closures that
+      // GNC dropped together may only fit together).
+      const PoseGraph2D solved = problem.Current(/*kept_edges_only=*/true);
+      const LoopClosureConsistency consistency(solved);
+      std::vector<size_t> suspects;
       for (size_t e = 0; e < num_edges; ++e) {
-        if (rejected[e] &&
-            problem.EdgeChi2At(e) <= options.readmission_factor * c2) {
+        if (!rejected[e] || readmissions[e] >= kMaxReadmissions) continue;
+        if (consistency.MahalanobisLowerBound(graph->edges[e]) <= bound_c2) {
           problem.AddEdge(e);
           rejected[e] = false;
-          readmitted = true;
+          ++readmissions[e];
+          suspects.push_back(e);
         }
       }
-      if (!readmitted) break;
-      solve();
-      if (!reject_above_threshold()) break;
+      if (!suspects.empty()) solve();
+      // Data snooping on the readmitted loop closures: leave-one-out
+      // Mahalanobis distance at the joint solution. (The classification's
+      // inliers are not snooped: at 0.99, 1 % of true loop closures fail
+      // any such test, and dropping one costs more chi2 than it saves.)
+      const std::vector<double> distances =
+          problem.MahalanobisDistances(suspects, /*edges_in_problem=*/true);
+      bool removed = false;
+      for (size_t k = 0; k < suspects.size(); ++k) {
+        if (!(distances[k] <= snoop_c2)) {
+          problem.RemoveEdge(suspects[k]);
+          rejected[suspects[k]] = removed = true;
+        }
+      }
+      if (removed) solve();
+      ++report.consistency_rounds;
+      if (suspects.empty()) break;
     }
     for (size_t e = 0; e < num_edges; ++e) {
       if (rejected[e]) {
@@ -414,6 +520,7 @@ nlohmann::json PoseGraphReport::ToJson() const {
   json["converged"] = converged;
   json["seconds"] = seconds;
   json["init_seconds"] = init_seconds;
+  json["consistency_rounds"] = consistency_rounds;
   json["rejected_loop_closures"] = rejected_loop_closures;
   json["rejected_edge_indices"] = rejected_edge_indices;
   json["ceres_full_report"] = full_report;

@@ -41,9 +41,16 @@ struct PoseGraphOptions {
   // below the chi2(3) quantile at `inlier_probability` (11.34 at 0.99).
   GncKernel robust_kernel = GncKernel::kTruncatedLeastSquares;
   double inlier_probability = 0.99;
-  // A rejected loop closure whose chi2 (left out of the solve) is below
-  // readmission_factor * threshold is tried again in the solve.
-  double readmission_factor = 4.0;
+  // After the GNC, rounds of readmission and data snooping: a rejected loop
+  // closure whose LoopClosureConsistency d2 is below the chi2(3) quantile
+  // at readmission_probability comes back (in a batch), and stays if its
+  // leave-one-out Mahalanobis distance at the joint solution is below the
+  // quantile at snooping_probability. Both are looser than the inlier
+  // quantile: the two tests are first order at a solution that lacks the
+  // edges, and a true loop closure lost costs more than the tail it cuts.
+  double readmission_probability = 0.9999;  // 21.1
+  double snooping_probability = 0.99999;    // 25.9
+  int max_consistency_rounds = 10;
   // RobustChordalOptions::threshold_factor of the robust initialization.
   double init_threshold_factor = 1.0;
   double gnc_mu_factor = 1.4;     // mu step of the GNC schedule
@@ -61,6 +68,7 @@ struct PoseGraphReport {
   double final_chi2_all_edges = 0;  // including rejected loop closures
   int iterations = 0;               // LM iterations over every solve
   int gnc_iterations = 0;           // robust mode
+  int consistency_rounds = 0;       // robust mode
   std::string termination;          // of the last solve
   bool converged = false;  // the last solve ended by a convergence test
   double seconds = 0;      // wall time, initialization included
