@@ -316,7 +316,10 @@ int StripeDetector::DetectColumn(
       const double c = signal[peak_row + 1] - background;
       double offset;
       if (a > 0 && c > 0) {
-        const double la = std::log(a), lb = std::log(b), lc = std::log(c);
+        // Float logs: this row only links columns and is the fallback.
+        const double la = std::log(static_cast<float>(a));
+        const double lb = std::log(static_cast<float>(b));
+        const double lc = std::log(static_cast<float>(c));
         offset = 0.5 * (la - lc) / (la - 2 * lb + lc);
       } else {
         offset = 0.5 * (a - c) / (a - 2 * b + c);
@@ -607,6 +610,7 @@ void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
               best_variance = variance;
               best_a = window[0];
               best_b = window[1];
+              fit = candidate;
             }
           }
         }
@@ -615,7 +619,6 @@ void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
         keep_[i] = 0;
         continue;
       }
-      FitLine(window_sums(best_a, best_b), &fit);
       smoothed_rows_[i] = origin.v + fit.At(xi);
     }
     if (pass == 0) {
