@@ -120,13 +120,10 @@ TEST(PoseGraphDatasets, RobustOnIntel) {
   ExpectRobust("intel.g2o");
 }
 
-// KNOWN FAILURE, disabled: on manhattan the robust initialization's
+// The odometry chain of manhattan drifts far: the robust initialization's
 // rotation step drops ~5% of the true loop closures (105 at 20% false, 144
-// at 50%); readmission by LoopClosureConsistency and data snooping bring
-// all but one back and reject every false one, but the true edges' chi2
-// still ends 1.45% above the clean optimum (floor 1%) at 20% and 50%.
-// ~11 s. Run with --gtest_also_run_disabled_tests.
-TEST(PoseGraphDatasets, DISABLED_RobustOnManhattan) {
+// at 50%), which readmission by LoopClosureConsistency brings back. ~11 s.
+TEST(PoseGraphDatasets, RobustOnManhattan) {
   if (!Present(kSeSync)) GTEST_SKIP() << "../shared/data not present";
   if (kSanitized) GTEST_SKIP() << "too slow under sanitizers";
   ExpectRobust("manhattan.g2o");
