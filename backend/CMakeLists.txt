@@ -32,6 +32,7 @@ add_library(stripeslam_backend STATIC
   output/trajectory_files.cc
   report/html_report.cc
   stripe_slam/floor_hits.cc
+  stripe_slam/linearized_point.cc
   stripe_slam/point_associations.cc
   stripe_slam/stripe_slam_options.cc
   stripe_slam/stripe_smoother.cc

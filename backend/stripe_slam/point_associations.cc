@@ -75,7 +75,7 @@ std::vector<PointAssociation> AssociatePoints(
     int count = 0;
     std::vector<int> members;
     grid.ForNeighbours(points[b], [&](int j) {
-      if (observations[j].submap != observations[b].submap) return;
+      if (observations[j].keyframe != observations[b].keyframe) return;
       if ((points[j] - points[b]).squaredNorm() > normal_radius2) return;
       members.push_back(j);
       mean += points[j];
@@ -109,8 +109,9 @@ std::vector<PointAssociation> AssociatePoints(
     grid.ForNeighbours(points[a], [&](int b) {
       const StripeObservation& ob = observations[b];
       if (ob.frame == oa.frame) return;
-      if (ob.submap == oa.submap && std::abs(ob.pan_radians - oa.pan_radians) <
-                                        options.min_pan_separation_rad) {
+      if (ob.keyframe == oa.keyframe &&
+          std::abs(ob.pan_radians - oa.pan_radians) <
+              options.min_pan_separation_rad) {
         return;
       }
       const double d2 = (points[b] - points[a]).squaredNorm();

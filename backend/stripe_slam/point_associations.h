@@ -23,12 +23,12 @@ struct AssociationOptions {
   double normal_radius_m = 0.06;    // neighbourhood of the local line fit
   double max_line_thickness = 0.1;  // sqrt(lambda_min / lambda_max) bound
   int min_line_points = 5;
-  double min_pan_separation_rad = 0.15;  // same-submap pairs only
+  double min_pan_separation_rad = 0.15;  // same-keyframe pairs only
   double model_sigma_m = 0.003;
 };
 
 // Finds, for every wall observation (not a floor hit), its nearest wall
-// observation of another submap, or of another frame of the same submap
+// observation of another keyframe, or of another frame of the same keyframe
 // whose head pan differs enough, and the local line there. Deterministic:
 // the result depends only on the inputs' order.
 std::vector<PointAssociation> AssociatePoints(

@@ -11,17 +11,17 @@ namespace stripeslam {
 // One stripe point as the smoother sees it: the raw measurement (the ray of
 // the detected pixel, the frame's joints and reported ground) so that every
 // change of the calibration re-projects it, and where its frame sits in its
-// submap.
+// keyframe.
 struct StripeObservation {
   Eigen::Vector3d ray_in_cam = Eigen::Vector3d::UnitZ();
   const double* joints = nullptr;  // the frame's joint values, chain order
   BodyAttitude<double> ground;     // reported body attitude at the frame
-  SE2d anchor_from_frame;          // short-term odometry, nominal scale
+  SE2d anchor_from_frame;  // frame in its keyframe: odometry, nominal scale
   // The disparity model gives fixed points (no calibration to refine).
   bool use_fixed_point = false;
   Eigen::Vector3d fixed_point_in_base = Eigen::Vector3d::Zero();
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  // xy in base
-  int submap = 0;
+  int keyframe = 0;  // the joint problem's pose block
   int frame = 0;
   double pan_radians = 0;
   bool floor_hit = false;
@@ -54,7 +54,7 @@ bool ObservationPointInBase(const StripeGeometry& geometry,
 // slip per metre walked)].
 constexpr int kOdometrySize = 4;
 
-// A frame's pose in its submap under the odometry block: the short-term
+// A frame's pose in its keyframe under the odometry block: the short-term
 // motion model's offset scaled by s, plus the sideways slip l over the
 // (signed) distance walked from the anchor.
 template <typename T>

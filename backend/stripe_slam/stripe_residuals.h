@@ -1,5 +1,6 @@
 #pragma once
 
+#include "backend/stripe_slam/linearized_point.h"
 #include "backend/stripe_slam/stripe_observation.h"
 #include "frontend/geometry/angle.h"
 
@@ -18,15 +19,15 @@ namespace stripeslam {
 // Point-to-line between two stripe points:
 //   r = n . (p_a(pose_a, calib) - p_b(pose_b, calib)) / (sigma * rho)
 // with n the unit normal of the local wall line around p_b (fixed within
-// one EM round) and rho = |p_a| / |p_a at the association| in base. A
-// point's error grows with its range (sigma_Z ~ Z^2 / (f b)), so rho keeps
-// the residual scale-free: shrinking the whole run (plane offset, body
-// height and odometry scale together) must not lower the cost, or the
+// one EM round), the points linearized in the calibration for the round
+// (linearized_point.h) and rho = |p_a| / |p_a at the association| in base.
+// A point's error grows with its range (sigma_Z ~ Z^2 / (f b)), so rho
+// keeps the residual scale-free: shrinking the whole run (plane offset,
+// body height and odometry scale together) must not lower the cost, or the
 // many point residuals would collapse the scale against its priors.
 template <typename T>
-bool PointToLineValue(const StripeGeometry& geometry,
-                      const StripeObservation& a,
-                      const StripeObservation& b,
+void PointToLineValue(const LinearizedPoint& a,
+                      const LinearizedPoint& b,
                       const T* pose_a,
                       const T* pose_b,
                       const T* laser,
@@ -35,37 +36,27 @@ bool PointToLineValue(const StripeGeometry& geometry,
                       const T* odometry,
                       const Eigen::Vector2d& normal,
                       double sigma,
-                      double range_at_association,
                       T* residual) {
-  Eigen::Matrix<T, 3, 1> a_in_base, b_in_base;
-  if (!ObservationPointInBase(geometry, a, laser, mount, ground, &a_in_base) ||
-      !ObservationPointInBase(geometry, b, laser, mount, ground, &b_in_base)) {
-    return false;
-  }
-  const Eigen::Matrix<T, 2, 1> xy_a = a_in_base.template head<2>();
-  const Eigen::Matrix<T, 2, 1> xy_b = b_in_base.template head<2>();
-  const Eigen::Matrix<T, 2, 1> pa = BaseToWorld(a, pose_a, odometry, xy_a);
-  const Eigen::Matrix<T, 2, 1> pb = BaseToWorld(b, pose_b, odometry, xy_b);
-  const T rho = xy_a.norm() / T(range_at_association);
+  const Eigen::Matrix<T, 2, 1> xy_a =
+      LinearizedPointInBase(a, laser, mount, ground).template head<2>();
+  const Eigen::Matrix<T, 2, 1> xy_b =
+      LinearizedPointInBase(b, laser, mount, ground).template head<2>();
+  const Eigen::Matrix<T, 2, 1> pa =
+      BaseToWorld(*a.observation, pose_a, odometry, xy_a);
+  const Eigen::Matrix<T, 2, 1> pb =
+      BaseToWorld(*b.observation, pose_b, odometry, xy_b);
+  const T rho = xy_a.norm() / T(RangeAtAssociation(a));
   residual[0] = normal.cast<T>().dot(pa - pb) / (T(sigma) * rho);
-  return true;
 }
 
-// Between points of different submaps (two pose blocks).
+// Between points of different keyframes (two pose blocks).
 class PointToLineResidual {
  public:
-  PointToLineResidual(const StripeGeometry* geometry,
-                      const StripeObservation* a,
-                      const StripeObservation* b,
+  PointToLineResidual(const LinearizedPoint* a,
+                      const LinearizedPoint* b,
                       const Eigen::Vector2d& normal,
-                      double sigma,
-                      double range_at_association)
-      : geometry_(geometry),
-        a_(a),
-        b_(b),
-        normal_(normal),
-        sigma_(sigma),
-        range_(range_at_association) {}
+                      double sigma)
+      : a_(a), b_(b), normal_(normal), sigma_(sigma) {}
 
   template <typename T>
   bool operator()(const T* pose_a,
@@ -75,27 +66,24 @@ class PointToLineResidual {
                   const T* ground,
                   const T* odometry,
                   T* residual) const {
-    return PointToLineValue(*geometry_,
-                            *a_,
-                            *b_,
-                            pose_a,
-                            pose_b,
-                            laser,
-                            mount,
-                            ground,
-                            odometry,
-                            normal_,
-                            sigma_,
-                            range_,
-                            residual);
+    PointToLineValue(*a_,
+                     *b_,
+                     pose_a,
+                     pose_b,
+                     laser,
+                     mount,
+                     ground,
+                     odometry,
+                     normal_,
+                     sigma_,
+                     residual);
+    return true;
   }
 
-  static ceres::CostFunction* Create(const StripeGeometry* geometry,
-                                     const StripeObservation* a,
-                                     const StripeObservation* b,
+  static ceres::CostFunction* Create(const LinearizedPoint* a,
+                                     const LinearizedPoint* b,
                                      const Eigen::Vector2d& normal,
-                                     double sigma,
-                                     double range_at_association) {
+                                     double sigma) {
     return new ceres::AutoDiffCostFunction<PointToLineResidual,
                                            1 /* r */,
                                            3 /* pose a */,
@@ -104,35 +92,27 @@ class PointToLineResidual {
                                            6 /* mount */,
                                            3 /* ground */,
                                            kOdometrySize /* odometry */>(
-        new PointToLineResidual(
-            geometry, a, b, normal, sigma, range_at_association));
+        new PointToLineResidual(a, b, normal, sigma));
   }
 
  private:
-  const StripeGeometry* geometry_;
-  const StripeObservation* a_;
-  const StripeObservation* b_;
+  const LinearizedPoint* a_;
+  const LinearizedPoint* b_;
   Eigen::Vector2d normal_;
-  double sigma_, range_;
+  double sigma_;
 };
 
-// Between two frames of one submap (one pose block; Ceres forbids passing
-// a block twice): these pairs see one wall from different pan angles,
-// which constrains the calibration independently of the trajectory.
-class SameSubmapPointToLineResidual {
+// Between two frames of one keyframe (one pose block; Ceres forbids
+// passing a block twice): these pairs see one wall from different pan
+// angles, which constrains the calibration independently of the
+// trajectory.
+class SameKeyframePointToLineResidual {
  public:
-  SameSubmapPointToLineResidual(const StripeGeometry* geometry,
-                                const StripeObservation* a,
-                                const StripeObservation* b,
-                                const Eigen::Vector2d& normal,
-                                double sigma,
-                                double range_at_association)
-      : geometry_(geometry),
-        a_(a),
-        b_(b),
-        normal_(normal),
-        sigma_(sigma),
-        range_(range_at_association) {}
+  SameKeyframePointToLineResidual(const LinearizedPoint* a,
+                                  const LinearizedPoint* b,
+                                  const Eigen::Vector2d& normal,
+                                  double sigma)
+      : a_(a), b_(b), normal_(normal), sigma_(sigma) {}
 
   template <typename T>
   bool operator()(const T* pose,
@@ -141,44 +121,39 @@ class SameSubmapPointToLineResidual {
                   const T* ground,
                   const T* odometry,
                   T* residual) const {
-    return PointToLineValue(*geometry_,
-                            *a_,
-                            *b_,
-                            pose,
-                            pose,
-                            laser,
-                            mount,
-                            ground,
-                            odometry,
-                            normal_,
-                            sigma_,
-                            range_,
-                            residual);
+    PointToLineValue(*a_,
+                     *b_,
+                     pose,
+                     pose,
+                     laser,
+                     mount,
+                     ground,
+                     odometry,
+                     normal_,
+                     sigma_,
+                     residual);
+    return true;
   }
 
-  static ceres::CostFunction* Create(const StripeGeometry* geometry,
-                                     const StripeObservation* a,
-                                     const StripeObservation* b,
+  static ceres::CostFunction* Create(const LinearizedPoint* a,
+                                     const LinearizedPoint* b,
                                      const Eigen::Vector2d& normal,
-                                     double sigma,
-                                     double range_at_association) {
-    return new ceres::AutoDiffCostFunction<SameSubmapPointToLineResidual,
+                                     double sigma) {
+    return new ceres::AutoDiffCostFunction<SameKeyframePointToLineResidual,
                                            1,
                                            3 /* pose */,
                                            3 /* laser */,
                                            6 /* mount */,
                                            3 /* ground */,
                                            kOdometrySize /* odometry */>(
-        new SameSubmapPointToLineResidual(
-            geometry, a, b, normal, sigma, range_at_association));
+        new SameKeyframePointToLineResidual(a, b, normal, sigma));
   }
 
  private:
-  const StripeGeometry* geometry_;
-  const StripeObservation* a_;
-  const StripeObservation* b_;
+  const LinearizedPoint* a_;
+  const LinearizedPoint* b_;
   Eigen::Vector2d normal_;
-  double sigma_, range_;
+  double sigma_;
 };
 
 // A floor hit lies on the floor: r = z_in_base(calib) / (sigma rho), rho
@@ -186,52 +161,46 @@ class SameSubmapPointToLineResidual {
 // camera's height above the floor, independently of odometry.
 class FloorHitResidual {
  public:
-  FloorHitResidual(const StripeGeometry* geometry,
-                   const StripeObservation* obs,
-                   double sigma,
-                   double range_at_association)
-      : geometry_(geometry),
-        obs_(obs),
-        sigma_(sigma),
-        range_(range_at_association) {}
+  FloorHitResidual(const LinearizedPoint* point, double sigma)
+      : point_(point), sigma_(sigma) {}
 
   template <typename T>
   bool operator()(const T* laser,
                   const T* mount,
                   const T* ground,
                   T* residual) const {
-    Eigen::Matrix<T, 3, 1> p;
-    if (!ObservationPointInBase(*geometry_, *obs_, laser, mount, ground, &p)) {
-      return false;
-    }
-    const T rho = p.template head<2>().norm() / T(range_);
+    const Eigen::Matrix<T, 3, 1> p =
+        LinearizedPointInBase(*point_, laser, mount, ground);
+    const T rho = p.template head<2>().norm() / T(RangeAtAssociation(*point_));
     residual[0] = p.z() / (T(sigma_) * rho);
     return true;
   }
 
-  static ceres::CostFunction* Create(const StripeGeometry* geometry,
-                                     const StripeObservation* obs,
-                                     double sigma,
-                                     double range_at_association) {
+  static ceres::CostFunction* Create(const LinearizedPoint* point,
+                                     double sigma) {
     return new ceres::AutoDiffCostFunction<FloorHitResidual,
                                            1,
                                            3 /* laser */,
                                            6 /* mount */,
                                            3 /* ground */>(
-        new FloorHitResidual(geometry, obs, sigma, range_at_association));
+        new FloorHitResidual(point, sigma));
   }
 
  private:
-  const StripeGeometry* geometry_;
-  const StripeObservation* obs_;
-  double sigma_, range_;
+  const LinearizedPoint* point_;
+  double sigma_;
 };
 
-// Odometry between consecutive submap anchors, with the run's odometry
-// block (s, k, g, l; stripe_observation.h) as variables:
-//   e = [R_aᵀ(t_b - t_a) - s t_ab - [0, l s dist] ;
+// Odometry between consecutive keyframes, with the run's odometry block
+// (s, k, g, l; stripe_observation.h) as variables:
+//   e = [R_aᵀ(t_b - t_a) / s - t_ab - [0, l dist] ;
 //        wrap(θ_b - θ_a - (1 + g) θ_ab - k dist)]
 //   r = S e,  SᵀS = Ω (upper Cholesky factor of the information)
+// The translation is compared at the odometry's scale: like the point
+// residuals, e is then unchanged when the whole run (poses, s, plane
+// offset, body height) is scaled, so the priors alone fix the scale. With
+// s t_ab instead, shrinking the run shrinks every odometry residual, and
+// hundreds of them outvote the scale priors.
 class OdometryResidual {
  public:
   OdometryResidual(const SE2d& a_from_b,
@@ -251,9 +220,8 @@ class OdometryResidual {
     const Eigen::Matrix<T, 2, 1> dt =
         a.rotation().transpose() * (b.translation() - a.translation());
     Eigen::Matrix<T, 3, 1> e;
-    e(0) = dt(0) - odometry[0] * T(a_from_b_.x);
-    e(1) = dt(1) - odometry[0] * T(a_from_b_.y) -
-           odometry[3] * odometry[0] * T(distance_m_);
+    e(0) = dt(0) / odometry[0] - T(a_from_b_.x);
+    e(1) = dt(1) / odometry[0] - T(a_from_b_.y) - odometry[3] * T(distance_m_);
     e(2) = NormalizeAngle(pose_b[2] - pose_a[2] -
                           (T(1) + odometry[2]) * T(a_from_b_.theta) -
                           odometry[1] * T(distance_m_));

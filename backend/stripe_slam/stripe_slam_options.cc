@@ -46,6 +46,7 @@ const std::map<std::string, Field>& Fields() {
       {"min_quality", MakeField(&O::min_quality)},
       {"max_range_m", MakeField(&O::max_range_m)},
       {"submap_seconds", MakeField(&O::submap_seconds)},
+      {"keyframe_seconds", MakeField(&O::keyframe_seconds)},
       {"em_iterations", MakeField(&O::em_iterations)},
       {"association_radius_start_m", MakeField(&O::association_radius_start_m)},
       {"association_radius_end_m", MakeField(&O::association_radius_end_m)},
@@ -144,11 +145,12 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
     throw InputError(path, 0, "stripe_slam.calibration must be refine|fixed");
   }
   if (options.column_stride < 1 || options.submap_seconds <= 0 ||
-      options.em_iterations < 0) {
+      options.keyframe_seconds < 0 || options.em_iterations < 0) {
     throw InputError(path,
                      0,
                      "stripe_slam: column_stride and submap_seconds must be "
-                     "positive, em_iterations >= 0 (0: submap SLAM only)");
+                     "positive, keyframe_seconds >= 0 (0: a pose per frame), "
+                     "em_iterations >= 0 (0: submap SLAM only)");
   }
   return options;
 }

@@ -25,13 +25,15 @@ struct StripeSmoothingOptions {
   std::string table_file;        // table.yaml for the disparity model
 
   // Front end.
-  int column_stride = 4;     // use every n-th detected column
+  int column_stride = 8;     // use every n-th detected column
   double min_quality = 0.2;  // detections below are dropped
   double max_range_m = 1.2;  // points farther from the camera dropped
 
-  // Submaps: frames of one stretch of time share a keyframe pose; short-term
-  // odometry places the frames inside it.
+  // Stage 1 matches submaps of this many seconds of frames, placed inside
+  // by short-term odometry; the joint rounds give every keyframe of
+  // keyframe_seconds its own pose (0: every frame).
   double submap_seconds = 2.0;
+  double keyframe_seconds = 0.2;
 
   // EM rounds of re-association and re-solving, and the association radius
   // schedule (linear from start to end).
@@ -52,9 +54,9 @@ struct StripeSmoothingOptions {
   // Stage 1: the submaps through the 2D SLAM core (sequential matching,
   // verified loop closures, robust pose graph) before the joint problem.
   bool loop_closure = true;
-  // false: the joint rounds calibrate, and the output trajectory is stage 1
-  // run again at the refined calibration; true: the joint rounds' poses.
-  bool joint_trajectory = false;
+  // true: the output trajectory is the joint rounds' poses; false: the
+  // joint rounds only calibrate and stage 1 runs again at that calibration.
+  bool joint_trajectory = true;
   double submap_voxel_m = 0.01;  // one matching point per cell
   LaserSlamOptions submap_slam = SubmapSlamDefaults();
 
@@ -66,7 +68,9 @@ struct StripeSmoothingOptions {
   double prior_mount_translation_m = 0.002;
   double prior_ground_height_m = 0.01;
   double prior_ground_angle_rad = 0.03;
-  double prior_odometry_scale = 0.05;  // relative
+  // The calibrated motion model's speed scale is trusted to 1 %: the
+  // stripes constrain the run's scale only weakly (docs/results.md).
+  double prior_odometry_scale = 0.01;  // relative
   double prior_heading_drift_rad_per_m = 0.05;
   double prior_yaw_gain = 0.05;  // relative error of commanded turn rates
   double prior_lateral_drift_m_per_m = 0.05;  // sideways slip per metre

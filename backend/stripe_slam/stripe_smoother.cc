@@ -43,19 +43,21 @@ struct FrameRecord {
   std::vector<double> joints;
   BodyAttitude<double> ground;
   double pan_radians = 0;
-  int submap = -1;
+  int submap = -1;    // stage 1
+  int keyframe = -1;  // joint rounds
   std::vector<int> observations;
 };
 
-// Frames of one stretch of time sharing a keyframe (anchor) pose.
-struct Submap {
+// Frames of one stretch of time, placed relative to their middle (anchor)
+// frame by odometry: a stage-1 submap or a keyframe of the joint rounds.
+struct FrameGroup {
   int anchor_frame = 0;
   std::vector<int> frames;
 };
 
 // The variables of the problem.
 struct Variables {
-  std::vector<std::array<double, 3>> poses;  // world_from_anchor per submap
+  std::vector<std::array<double, 3>> poses;  // world_from_anchor per keyframe
   std::array<double, kLaserDeltaSize> laser{0, 0, 0};
   std::array<double, kMountSize> mount{0, 0, 0, 0, 0, 0};
   std::array<double, kGroundBiasSize> ground{0, 0, 0};
@@ -104,7 +106,7 @@ class StripeSmoother {
                            std::to_string(run_.frames.size()) +
                            " images are missing or undecodable");
     }
-    BuildSubmaps();
+    BuildFrameGroups();
     InitializeVariables();
     start = Clock::now();
     FindFloorHitsFirst();
@@ -217,54 +219,91 @@ class StripeSmoother {
     }
   }
 
-  void BuildSubmaps() {
-    const int64_t span_ns = static_cast<int64_t>(options_.submap_seconds * 1e9);
+  // Frames in stretches of `seconds` (every frame alone when 0).
+  std::vector<FrameGroup> GroupFrames(double seconds) const {
+    const int64_t span_ns = static_cast<int64_t>(seconds * 1e9);
+    std::vector<FrameGroup> groups;
     for (size_t i = 0; i < frames_.size(); ++i) {
-      if (submaps_.empty() ||
+      if (groups.empty() ||
           frames_[i].timestamp_ns -
-                  frames_[submaps_.back().frames.front()].timestamp_ns >=
-              span_ns) {
-        submaps_.emplace_back();
+                  frames_[groups.back().frames.front()].timestamp_ns >=
+              std::max<int64_t>(span_ns, 1)) {
+        groups.emplace_back();
       }
-      submaps_.back().frames.push_back(static_cast<int>(i));
-      frames_[i].submap = static_cast<int>(submaps_.size()) - 1;
+      groups.back().frames.push_back(static_cast<int>(i));
     }
-    for (Submap& submap : submaps_) {
-      submap.anchor_frame = submap.frames[submap.frames.size() / 2];
-      const int64_t anchor_time = frames_[submap.anchor_frame].timestamp_ns;
-      for (int f : submap.frames) {
-        const SE2d anchor_from_frame =
-            motion_->MotionBetween(anchor_time, frames_[f].timestamp_ns).mean;
+    for (FrameGroup& group : groups) {
+      group.anchor_frame = group.frames[group.frames.size() / 2];
+    }
+    return groups;
+  }
+
+  // Stage 1 matches 2 s submaps: enough wall for a scan. The joint rounds
+  // give each short keyframe its own pose, since odometry inside a long
+  // submap is off by ~1 degree at its ends, ~1 cm on a wall 0.6 m away:
+  // rigid submaps would bias the point residuals.
+  void BuildFrameGroups() {
+    submaps_ = GroupFrames(options_.submap_seconds);
+    keyframes_ = GroupFrames(options_.keyframe_seconds);
+    submap_from_frame_.resize(frames_.size());
+    anchor_from_frame_.resize(frames_.size());
+    for (size_t k = 0; k < submaps_.size(); ++k) {
+      for (int f : submaps_[k].frames) {
+        frames_[f].submap = static_cast<int>(k);
+        submap_from_frame_[f] = OdometryBetween(submaps_[k].anchor_frame, f);
+      }
+    }
+    for (size_t k = 0; k < keyframes_.size(); ++k) {
+      for (int f : keyframes_[k].frames) {
+        frames_[f].keyframe = static_cast<int>(k);
+        anchor_from_frame_[f] = OdometryBetween(keyframes_[k].anchor_frame, f);
         for (int o : frames_[f].observations) {
-          observations_[o].anchor_from_frame = anchor_from_frame;
-          observations_[o].submap = frames_[f].submap;
+          observations_[o].anchor_from_frame = anchor_from_frame_[f];
+          observations_[o].keyframe = static_cast<int>(k);
         }
-        anchor_from_frame_.push_back(anchor_from_frame);
       }
     }
+  }
+
+  SE2d OdometryBetween(int from_frame, int to_frame) const {
+    return motion_
+        ->MotionBetween(frames_[from_frame].timestamp_ns,
+                        frames_[to_frame].timestamp_ns)
+        .mean;
   }
 
   void InitializeVariables() {
     variables_.laser = prior_.laser;
     variables_.mount = prior_.mount;
     variables_.ground = prior_.ground;
-    variables_.poses.resize(submaps_.size());
-    SE2d world_from_anchor;
-    for (size_t k = 0; k < submaps_.size(); ++k) {
-      if (k > 0) {
-        const RelativeMotion step =
-            motion_->MotionBetween(AnchorTime(k - 1), AnchorTime(k));
-        world_from_anchor = world_from_anchor * step.mean;
-        odometry_steps_.push_back(step);
-      }
-      variables_.poses[k] = {
-          world_from_anchor.x, world_from_anchor.y, world_from_anchor.theta};
-    }
-    initial_poses_ = variables_.poses;
+    initial_poses_ = OdometryChain(keyframes_, &odometry_steps_);
+    initial_submap_poses_ = OdometryChain(submaps_, &submap_steps_);
+    variables_.poses = initial_poses_;
   }
 
-  int64_t AnchorTime(size_t k) const {
-    return frames_[submaps_[k].anchor_frame].timestamp_ns;
+  // The groups' anchors chained by odometry from the first one, and the
+  // steps between consecutive anchors.
+  std::vector<std::array<double, 3>> OdometryChain(
+      const std::vector<FrameGroup>& groups,
+      std::vector<RelativeMotion>* steps) const {
+    std::vector<std::array<double, 3>> poses(groups.size());
+    steps->clear();
+    SE2d world_from_anchor;
+    for (size_t k = 0; k < groups.size(); ++k) {
+      if (k > 0) {
+        const RelativeMotion step = motion_->MotionBetween(
+            AnchorTime(groups[k - 1]), AnchorTime(groups[k]));
+        world_from_anchor = world_from_anchor * step.mean;
+        steps->push_back(step);
+      }
+      poses[k] = {
+          world_from_anchor.x, world_from_anchor.y, world_from_anchor.theta};
+    }
+    return poses;
+  }
+
+  int64_t AnchorTime(const FrameGroup& group) const {
+    return frames_[group.anchor_frame].timestamp_ns;
   }
 
   // Floor hits pin the laser plane before any pose is known (see
@@ -308,11 +347,11 @@ class StripeSmoother {
   void SubmapSlam() {
     std::vector<SlamScan> scans(submaps_.size());
     for (size_t k = 0; k < submaps_.size(); ++k) {
-      scans[k].timestamp_ns = AnchorTime(k);
-      scans[k].odometry = PoseOf(initial_poses_[k]);
+      scans[k].timestamp_ns = AnchorTime(submaps_[k]);
+      scans[k].odometry = PoseOf(initial_submap_poses_[k]);
       if (k > 0) {
         scans[k].has_odometry_covariance = true;
-        scans[k].odometry_covariance = odometry_steps_[k - 1].covariance;
+        scans[k].odometry_covariance = submap_steps_[k - 1].covariance;
       }
     }
     std::vector<WeightedPoints2D> points(submaps_.size());
@@ -320,9 +359,10 @@ class StripeSmoother {
       if (floor_[i]) continue;
       const StripeObservation& obs = observations_[i];
       Eigen::Vector3d in_base;
-      if (!PointInBase(obs, &in_base)) continue;
-      points[obs.submap].push_back(
-          {obs.anchor_from_frame * Eigen::Vector2d(in_base.head<2>()), 1.0});
+      if (!PointInBase(obs, &in_base) || !IsWallHeight(in_base.z())) continue;
+      points[frames_[obs.frame].submap].push_back(
+          {submap_from_frame_[obs.frame] * Eigen::Vector2d(in_base.head<2>()),
+           1.0});
     }
     for (size_t k = 0; k < submaps_.size(); ++k) {
       scans[k].match_points = VoxelFilter(points[k], options_.submap_voxel_m);
@@ -335,15 +375,34 @@ class StripeSmoother {
     slam.loop_closure = options_.loop_closure;
     slam.num_threads = options_.threads;
     const SmoothingResult result = SmoothScans(std::move(scans), slam);
-    for (size_t k = 0; k < submaps_.size(); ++k) {
-      const SE2d& pose = result.trajectory[k].world_from_base;
+    // Each keyframe placed by odometry in the submap of its anchor frame.
+    for (size_t k = 0; k < keyframes_.size(); ++k) {
+      const int f = keyframes_[k].anchor_frame;
+      const SE2d pose = result.trajectory[frames_[f].submap].world_from_base *
+                        submap_from_frame_[f];
       variables_.poses[k] = {pose.x, pose.y, pose.theta};
     }
+    // Loop closures between submap anchors, moved to the keyframes holding
+    // those anchor frames.
     loop_closures_.clear();
-    for (const PoseGraphEdge& edge : result.graph.edges) {
-      if (edge.loop_closure) loop_closures_.push_back(edge);
+    for (PoseGraphEdge edge : result.graph.edges) {
+      if (!edge.loop_closure) continue;
+      const int from = submaps_[edge.from].anchor_frame;
+      const int to = submaps_[edge.to].anchor_frame;
+      edge.measurement = anchor_from_frame_[from] * edge.measurement *
+                         anchor_from_frame_[to].inverse();
+      edge.from = frames_[from].keyframe;
+      edge.to = frames_[to].keyframe;
+      if (edge.from != edge.to) loop_closures_.push_back(edge);
     }
     slam_report_ = result.report;
+  }
+
+  // Wall points are those the map draws as hits: a floor point's height
+  // error grows to centimetres at 1 m, and floor points taken for walls
+  // move with the robot, so across frames they say it stood still.
+  static bool IsWallHeight(double z_in_base) {
+    return z_in_base > StripeMapPointOptions().min_obstacle_height_meters;
   }
 
   // The observation's point in base at the current calibration; false
@@ -370,7 +429,7 @@ class StripeSmoother {
       Eigen::Vector3d in_base;
       if (!PointInBase(obs, &in_base)) continue;
       (*points)[i] = BaseToWorld(obs,
-                                 variables_.poses[obs.submap].data(),
+                                 variables_.poses[obs.keyframe].data(),
                                  variables_.odometry.data(),
                                  Eigen::Vector2d(in_base.head<2>()));
       (*valid)[i] = true;
@@ -391,9 +450,8 @@ class StripeSmoother {
     floor->assign(observations_.size(), false);
     for (size_t i = 0; i < observations_.size(); ++i) {
       if (!valid[i] || !in_problem_[i]) continue;
-      const bool is_floor = std::abs(heights[i]) < options_.floor_height_m;
-      (*floor)[i] = is_floor;
-      wall[i] = !is_floor;
+      (*floor)[i] = std::abs(heights[i]) < options_.floor_height_m;
+      wall[i] = IsWallHeight(heights[i]);
     }
     AssociationOptions association;
     association.radius_m = radius_m;
@@ -442,7 +500,7 @@ class StripeSmoother {
 
     // Odometry between consecutive anchors (Gaussian: odometry is not where
     // outliers come from).
-    for (size_t k = 0; k + 1 < submaps_.size(); ++k) {
+    for (size_t k = 0; k + 1 < keyframes_.size(); ++k) {
       const RelativeMotion& step = odometry_steps_[k];
       const Eigen::Matrix3d information =
           (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
@@ -518,35 +576,42 @@ class StripeSmoother {
     double* mount = variables_.mount.data();
     double* ground = variables_.ground.data();
     double* odometry = variables_.odometry.data();
-    // Ranges at the current calibration: the reference of each residual's
-    // scale factor (stripe_residuals.h).
-    const auto range_of = [&](const StripeObservation& obs) {
-      Eigen::Vector3d p;
-      PointInBase(obs, &p);
-      return std::max(p.head<2>().norm(), 0.05);
+    // Every point the residuals use, linearized at the current calibration
+    // (the problem's residuals point into linearized_ until the next call).
+    StripeCalibrationState around;
+    around.laser_delta = variables_.laser;
+    around.mount = variables_.mount;
+    around.ground_bias = variables_.ground;
+    linearized_.assign(observations_.size(), LinearizedPoint());
+    const auto linearized = [&](int i) -> const LinearizedPoint* {
+      LinearizedPoint& p = linearized_[i];
+      if (p.observation == nullptr) {
+        p = LinearizePoint(geometry_, observations_[i], around);
+      }
+      return p.valid ? &p : nullptr;
     };
     for (const PointAssociation& a : associations) {
-      const StripeObservation* oa = &observations_[a.a];
-      const StripeObservation* ob = &observations_[a.b];
-      double* pose_a = variables_.poses[oa->submap].data();
-      const double range = range_of(*oa);
-      if (oa->submap == ob->submap) {
-        problem->AddResidualBlock(
-            SameSubmapPointToLineResidual::Create(
-                &geometry_, oa, ob, a.normal, a.sigma_m, range),
-            loss,
-            pose_a,
-            laser,
-            mount,
-            ground,
-            odometry);
+      const LinearizedPoint* la = linearized(a.a);
+      const LinearizedPoint* lb = linearized(a.b);
+      if (la == nullptr || lb == nullptr) continue;
+      const int keyframe_a = observations_[a.a].keyframe;
+      const int keyframe_b = observations_[a.b].keyframe;
+      double* pose_a = variables_.poses[keyframe_a].data();
+      if (keyframe_a == keyframe_b) {
+        problem->AddResidualBlock(SameKeyframePointToLineResidual::Create(
+                                      la, lb, a.normal, a.sigma_m),
+                                  loss,
+                                  pose_a,
+                                  laser,
+                                  mount,
+                                  ground,
+                                  odometry);
       } else {
         problem->AddResidualBlock(
-            PointToLineResidual::Create(
-                &geometry_, oa, ob, a.normal, a.sigma_m, range),
+            PointToLineResidual::Create(la, lb, a.normal, a.sigma_m),
             loss,
             pose_a,
-            variables_.poses[ob->submap].data(),
+            variables_.poses[keyframe_b].data(),
             laser,
             mount,
             ground,
@@ -555,11 +620,10 @@ class StripeSmoother {
     }
     for (size_t i = 0; i < floor.size(); ++i) {
       if (!floor[i]) continue;
+      const LinearizedPoint* p = linearized(static_cast<int>(i));
+      if (p == nullptr) continue;
       problem->AddResidualBlock(
-          FloorHitResidual::Create(&geometry_,
-                                   &observations_[i],
-                                   options_.floor_sigma_m,
-                                   range_of(observations_[i])),
+          FloorHitResidual::Create(p, options_.floor_sigma_m),
           loss,
           laser,
           mount,
@@ -738,7 +802,7 @@ class StripeSmoother {
   SE2d FramePose(const std::vector<std::array<double, 3>>& poses,
                  int f,
                  const double* odometry) const {
-    return PoseOf(poses[frames_[f].submap]) *
+    return PoseOf(poses[frames_[f].keyframe]) *
            CorrectedAnchorFromFrame(anchor_from_frame_[f], odometry);
   }
 
@@ -775,10 +839,10 @@ class StripeSmoother {
       result.scans.push_back(std::move(scan));
     }
     // The keyframe graph.
-    for (size_t k = 0; k < submaps_.size(); ++k) {
+    for (size_t k = 0; k < keyframes_.size(); ++k) {
       result.graph.vertices[static_cast<int>(k)] = PoseOf(variables_.poses[k]);
     }
-    for (size_t k = 0; k + 1 < submaps_.size(); ++k) {
+    for (size_t k = 0; k + 1 < keyframes_.size(); ++k) {
       PoseGraphEdge edge;
       edge.from = static_cast<int>(k);
       edge.to = static_cast<int>(k + 1);
@@ -801,12 +865,13 @@ class StripeSmoother {
     report["counts"] = {{"frames", run_.frames.size()},
                         {"bad_frames", bad_frames_},
                         {"scans", frames_.size()},
-                        {"keyframes", submaps_.size()},
+                        {"keyframes", keyframes_.size()},
+                        {"submaps", submaps_.size()},
                         {"stripe_points", detected_points_},
                         {"floor_hits", last_floor_hits_}};
     report["bad_frame_reasons"] = bad_frame_reasons_;
     report["constraints"] = {
-        {"odometry", submaps_.empty() ? 0 : submaps_.size() - 1},
+        {"odometry", keyframes_.empty() ? 0 : keyframes_.size() - 1},
         {"scan_match", last_associations_},
         {"loop_closure", loop_closures_.size()},
         {"rejected_loop_closure", 0}};
@@ -853,16 +918,18 @@ class StripeSmoother {
   std::vector<StripeObservation> observations_;
   std::vector<bool> in_problem_;
   std::vector<bool> floor_;  // floor hits (free space, metric anchor)
+  std::vector<LinearizedPoint> linearized_;  // per observation, one round
   // The odometry block the joint rounds estimated (reported).
   std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
   int floor_search_candidates_ = 0, floor_search_inliers_ = 0;
   nlohmann::json slam_report_;
-  std::vector<SE2d> anchor_from_frame_;
-  std::vector<Submap> submaps_;
-  std::vector<RelativeMotion> odometry_steps_;
+  std::vector<FrameGroup> submaps_;    // stage 1
+  std::vector<FrameGroup> keyframes_;  // the joint rounds' poses
+  std::vector<SE2d> submap_from_frame_, anchor_from_frame_;  // per frame
+  std::vector<RelativeMotion> submap_steps_, odometry_steps_;
   Variables variables_;
-  std::vector<std::array<double, 3>> initial_poses_;
-  std::vector<PoseGraphEdge> loop_closures_;  // from stage 1, between submaps
+  std::vector<std::array<double, 3>> initial_poses_, initial_submap_poses_;
+  std::vector<PoseGraphEdge> loop_closures_;  // from stage 1, keyframes
   std::optional<Eigen::Vector3d> laser_std_, ground_std_;
   std::optional<Eigen::Matrix<double, 6, 1>> mount_std_;
 

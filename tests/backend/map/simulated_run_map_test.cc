@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <limits>
 #include <ostream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -193,7 +194,15 @@ TEST_P(SimulatedRunMap, TrueTrajectoryMapMatchesTheWalls) {
       metric.wall_samples);
   RecordProperty("precision", std::to_string(metric.precision));
   RecordProperty("lit_recall", std::to_string(lit_recall));
-  EXPECT_GT(metric.occupied_cells, 100);
+  // Walls drawn along the whole lit stretch: at least 80 % as many
+  // occupied cells as there are cells the lit points fall in.
+  std::set<std::pair<int, int>> lit_cells;
+  for (const Eigen::Vector2d& point : lit_in_world) {
+    const Eigen::Vector2i c = geometry.CellIndexOf(point);
+    lit_cells.insert({c.x(), c.y()});
+  }
+  std::printf("%zu cells hold lit points\n", lit_cells.size());
+  EXPECT_GE(metric.occupied_cells, 0.8 * lit_cells.size());
   EXPECT_GE(metric.precision, 0.95);
   EXPECT_GE(lit_recall, 0.90);
 }

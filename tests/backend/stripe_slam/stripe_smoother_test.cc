@@ -1,5 +1,6 @@
 #include "backend/stripe_slam/stripe_smoother.h"
 
+#include "backend/evaluation/groundtruth_metric.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
@@ -9,11 +10,24 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 namespace stripeslam {
 namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
 
 TEST(StripeSmoother, AllImagesUndecodableIsAClearError) {
   const std::string run =
@@ -55,8 +69,42 @@ TEST(StripeSmoother, SmoothsAShortSimulatedRunOneRowPerFrame) {
   EXPECT_GT(hits, 1000u);
   // Every refined parameter stays within its bounds (three prior sigmas).
   const double scale = result.report["calibration"]["odometry_scale"];
-  EXPECT_GT(scale, 0.84);
-  EXPECT_LT(scale, 1.16);
+  const double bound = 3 * smoothing.prior_odometry_scale + 1e-9;
+  EXPECT_GT(scale, 1 - bound);
+  EXPECT_LT(scale, 1 + bound);
+}
+
+// The joint rounds must straighten odometry, not bend it: on a hallway the
+// walls fix the heading and the side-to-side position, so the drift per
+// metre must drop and the ATE must not grow. (Before keyframes got their
+// own poses, floor points were kept out of the wall points and the
+// odometry residual became scale-free, the joint poses were 1.5-3x worse
+// than odometry on such runs.) Seed 44's laser meets the floor, so the
+// calibration is anchored; 16 s of walking.
+TEST(StripeSmoother, JointPosesBeatOdometryOnAHallway) {
+  if (kSanitized) GTEST_SKIP() << "an accuracy check: too slow under ASan";
+  const std::string folder = testing::TemporaryFolder("smoother-hall") + "/run";
+  SimulationOptions options;
+  options.scene = "hallway";
+  options.seed = 44;
+  options.frames = 240;
+  SimulateRun(options, folder);
+  StripeSmoothingOptions smoothing;
+  smoothing.loop_closure = false;
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  const std::vector<StampedPose> truth =
+      ReadGroundTruthCsv(folder + "/groundtruth/data.csv");
+  const GroundTruthMetric joint =
+      EvaluateAgainstGroundTruth(result.trajectory, truth);
+  const GroundTruthMetric odometry =
+      EvaluateAgainstGroundTruth(result.initial_trajectory, truth);
+  std::printf("joint ATE %.4f m RPE %.4f; odometry ATE %.4f m RPE %.4f\n",
+              joint.ate_rmse_meters,
+              joint.rpe_per_meter,
+              odometry.ate_rmse_meters,
+              odometry.rpe_per_meter);
+  EXPECT_LT(joint.rpe_per_meter, 0.75 * odometry.rpe_per_meter);
+  EXPECT_LT(joint.ate_rmse_meters, odometry.ate_rmse_meters);
 }
 
 // Floor hits pin the laser plane before any pose is known: with no joint
