@@ -450,11 +450,19 @@ PoseGraphReport OptimizePoseGraph(const PoseGraphOptions& options,
           suspects.push_back(e);
         }
       }
-      if (!suspects.empty()) solve();
-      // Data snooping on the readmitted loop closures: leave-one-out
-      // Mahalanobis distance at the joint solution. (The classification's
-      // inliers are not snooped: at 0.99, 1 % of true loop closures fail
-      // any such test, and dropping one costs more chi2 than it saves.)
+      const bool readmitted = !suspects.empty();
+      if (readmitted) solve();
+      for (size_t e = 0; e < num_edges; ++e) {
+        if (graph->edges[e].loop_closure && !rejected[e] &&
+            readmissions[e] == 0) {
+          suspects.push_back(e);
+        }
+      }
+      // Data snooping on every loop closure in the solve (the GNC lets a
+      // few false ones through on CSAIL): leave-one-out Mahalanobis
+      // distance at the joint solution, at a loose quantile (at 0.99, 1 %
+      // of true loop closures fail it, and dropping one costs more chi2
+      // than it saves).
       const std::vector<double> distances =
           problem.MahalanobisDistances(suspects, /*edges_in_problem=*/true);
       bool removed = false;
@@ -466,7 +474,7 @@ PoseGraphReport OptimizePoseGraph(const PoseGraphOptions& options,
       }
       if (removed) solve();
       ++report.consistency_rounds;
-      if (suspects.empty()) break;
+      if (!readmitted && !removed) break;
     }
     for (size_t e = 0; e < num_edges; ++e) {
       if (rejected[e]) {

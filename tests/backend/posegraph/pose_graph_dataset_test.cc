@@ -114,6 +114,14 @@ void ExpectRobust(const std::string& file) {
   }
 }
 
+// CSAIL: the GNC classification keeps 2 false loop closures at 20%, which
+// the data snooping removes.
+TEST(PoseGraphDatasets, RobustOnCsail) {
+  if (!Present(kSeSync)) GTEST_SKIP() << "../shared/data not present";
+  if (kSanitized) GTEST_SKIP() << "too slow under sanitizers";
+  ExpectRobust("CSAIL.g2o");
+}
+
 TEST(PoseGraphDatasets, RobustOnIntel) {
   if (!Present(kSeSync)) GTEST_SKIP() << "../shared/data not present";
   if (kSanitized) GTEST_SKIP() << "too slow under sanitizers";
