@@ -590,11 +590,8 @@ void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
       const int reach_before = std::min(half, i - first);
       const int reach_after = std::min(half, last - i);
       LineFit fit;
-      int best_a = -1, best_b = -1;
-      if (consistent(i - reach_before, i + reach_after, &fit)) {
-        best_a = i - reach_before;
-        best_b = i + reach_after;
-      } else {
+      bool found = consistent(i - reach_before, i + reach_after, &fit);
+      if (!found) {
         double best_variance = std::numeric_limits<double>::infinity();
         for (int reach = half; reach >= 1; --reach) {
           const int before = std::min(reach, reach_before);
@@ -608,14 +605,13 @@ void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
                 VarianceAt(window_sums(window[0], window[1]), xi);
             if (variance < best_variance) {
               best_variance = variance;
-              best_a = window[0];
-              best_b = window[1];
+              found = true;
               fit = candidate;
             }
           }
         }
       }
-      if (best_a < 0) {
+      if (!found) {
         keep_[i] = 0;
         continue;
       }
