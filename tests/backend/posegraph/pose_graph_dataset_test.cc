@@ -5,6 +5,7 @@
 #include "backend/posegraph/pose_graph_optimizer.h"
 #include "frontend/io/pose_graph_file.h"
 #include "tests/backend/posegraph/synthetic_pose_graph.h"
+#include "tests/support/sanitizers.h"
 
 #include <gtest/gtest.h>
 
@@ -14,17 +15,7 @@
 namespace stripeslam {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using testing::kSanitized;
 
 const std::string kSeSync = "../shared/data/posegraph-2d-sesync/";
 

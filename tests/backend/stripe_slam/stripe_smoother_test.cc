@@ -6,6 +6,7 @@
 #include "frontend/io/recorded_run.h"
 #include "simulation/simulate_run.h"
 #include "tests/support/sample_run.h"
+#include "tests/support/sanitizers.h"
 
 #include <gtest/gtest.h>
 
@@ -17,17 +18,7 @@
 namespace stripeslam {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using testing::kSanitized;
 
 TEST(StripeSmoother, AllImagesUndecodableIsAClearError) {
   const std::string run =
