@@ -82,8 +82,10 @@ namespace {
 // corners are then refined on the full image.
 constexpr int kMaxDetectionSide = 1280;
 
-double Spacing(const std::vector<cv::Point2f>& corners,
-               const BoardTarget& board) {
+}  // namespace
+
+double CornerSpacing(const std::vector<cv::Point2f>& corners,
+                     const BoardTarget& board) {
   double spacing = 1e9;
   for (int r = 0; r < board.rows; ++r) {
     for (int c = 0; c + 1 < board.cols; ++c) {
@@ -94,8 +96,6 @@ double Spacing(const std::vector<cv::Point2f>& corners,
   }
   return spacing;
 }
-
-}  // namespace
 
 std::optional<std::vector<cv::Point2f>> FindBoard(const cv::Mat& image,
                                                   const BoardTarget& board) {
@@ -147,7 +147,7 @@ std::optional<std::vector<cv::Point2f>> FindBoard(const cv::Mat& image,
   }
   // Refine within a window well inside one square.
   const int half =
-      std::clamp(static_cast<int>(Spacing(corners, board) / 3), 2, 11);
+      std::clamp(static_cast<int>(CornerSpacing(corners, board) / 3), 2, 11);
   cv::cornerSubPix(
       gray,
       corners,

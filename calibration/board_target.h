@@ -32,6 +32,11 @@ BoardTarget ParseBoardTarget(const std::string& cols_x_rows,
                              double square_m,
                              const std::string& pattern);
 
+// Smallest spacing of neighbouring corners in the image [px]: the scale
+// of corner refinement windows and of the stripe's clearance.
+double CornerSpacing(const std::vector<cv::Point2f>& corners,
+                     const BoardTarget& board);
+
 // Finds the target in an 8-bit image (grey or BGR) with subpixel corners;
 // empty when it is not (all) visible.
 std::optional<std::vector<cv::Point2f>> FindBoard(const cv::Mat& image,

@@ -7,24 +7,6 @@
 #include <cmath>
 
 namespace stripeslam {
-namespace {
-
-// Smallest spacing of neighbouring corners in the image [px].
-double CornerSpacing(const std::vector<cv::Point2f>& corners,
-                     const BoardTarget& board) {
-  double spacing = 1e9;
-  for (int r = 0; r < board.rows; ++r) {
-    for (int c = 0; c + 1 < board.cols; ++c) {
-      const cv::Point2f d =
-          corners[r * board.cols + c + 1] - corners[r * board.cols + c];
-      spacing = std::min(spacing, static_cast<double>(std::hypot(d.x, d.y)));
-    }
-  }
-  return spacing;
-}
-
-}  // namespace
-
 std::vector<bool> CornersClearOfStripe(const std::vector<cv::Point2f>& corners,
                                        const BoardTarget& board,
                                        const std::vector<StripePixel>& stripe) {
