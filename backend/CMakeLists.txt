@@ -10,6 +10,7 @@ add_library(stripeslam_backend STATIC
   scan_matching/ceres_scan_matcher.cc
   scan_matching/correlative_scan_matcher.cc
   scan_matching/likelihood_grid.cc
+  scan_matching/point_to_line_matcher.cc
   scan_matching/scan_matcher.cc
   laser_slam/carmen_pipeline.cc
   laser_slam/carmen_summary.cc

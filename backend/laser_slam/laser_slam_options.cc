@@ -60,6 +60,27 @@ void ReadMatcher(const YAML::Node& node,
   Read(node, "min_sigma_radians", source, &matcher->ceres.min_sigma_radians);
 }
 
+void ReadPointToLine(const YAML::Node& node,
+                     const std::string& source,
+                     PointToLineOptions* p) {
+  if (!node) return;
+  Read(node, "normal_radius_meters", source, &p->normal_radius_meters);
+  Read(node, "normal_half_window", source, &p->normal_half_window);
+  Read(node, "max_normal_flatness", source, &p->max_normal_flatness);
+  Read(
+      node, "max_correspondence_meters", source, &p->max_correspondence_meters);
+  Read(node, "huber_meters", source, &p->huber_meters);
+  Read(node, "max_iterations", source, &p->max_iterations);
+  Read(node, "min_matched_fraction", source, &p->min_matched_fraction);
+  if (!(p->max_correspondence_meters > 0) || !(p->huber_meters > 0) ||
+      !(p->normal_radius_meters > 0)) {
+    throw InputError(source,
+                     node.Mark().line + 1,
+                     "point_to_line max_correspondence_meters, huber_meters "
+                     "and normal_radius_meters must be > 0");
+  }
+}
+
 }  // namespace
 
 LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
@@ -128,6 +149,11 @@ LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
   Read(node, "max_iterations", source, &o.max_iterations);
   Read(node, "num_threads", source, &o.num_threads);
   Read(node, "refine_all_scans", source, &o.refine_all_scans);
+  Read(node, "point_to_line_refinement", source, &o.point_to_line_refinement);
+  Read(node, "refine_keyframes", source, &o.refine_keyframes);
+  Read(node, "refinement_half_keyframes", source, &o.refinement_half_keyframes);
+  Read(node, "refinement_passes", source, &o.refinement_passes);
+  ReadPointToLine(node["point_to_line"], source, &o.point_to_line);
   if (!(o.keyframe_distance_meters > 0) || o.local_map_keyframes < 1 ||
       o.submap_stride < 1 || o.loop_closure_every_n_keyframes < 1) {
     throw InputError(source,

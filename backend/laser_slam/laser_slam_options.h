@@ -1,6 +1,7 @@
 #pragma once
 
 #include "backend/scan_matching/likelihood_grid.h"
+#include "backend/scan_matching/point_to_line_matcher.h"
 #include "backend/scan_matching/scan_matcher.h"
 
 #include <yaml-cpp/yaml.h>
@@ -81,6 +82,18 @@ struct LaserSlamOptions {
   // Non-keyframe scans: refine each against the final map of its nearest
   // keyframes (otherwise their pose is interpolated from the keyframes).
   bool refine_all_scans = true;
+  // With refine_all_scans: then point-to-line ICP of every scan's hits
+  // against the lines of the hits of the keyframes within
+  // +-refinement_half_keyframes in the solved graph (the likelihood grid
+  // blurs walls by its cell and sigma; lines do not). Keyframes too, against
+  // their neighbours without themselves.
+  bool point_to_line_refinement = true;
+  bool refine_keyframes = true;
+  int refinement_half_keyframes = 10;
+  // Passes > 1 rebuild the line maps from the previous pass's refined
+  // keyframes (all at once, so the order does not matter).
+  int refinement_passes = 2;
+  PointToLineOptions point_to_line;
 
   bool quiet = false;  // progress bars
 };

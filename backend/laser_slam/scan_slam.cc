@@ -2,6 +2,7 @@
 
 #include "backend/laser_slam/laser_pose_graph.h"
 #include "backend/laser_slam/loop_closure.h"
+#include "backend/scan_matching/point_to_line_matcher.h"
 #include "backend/scan_matching/scan_matcher.h"
 #include "frontend/util/progress.h"
 
@@ -42,6 +43,14 @@ SE2d Blend(const SE2d& a, const SE2d& b, double fraction) {
       a.x + fraction * (b.x - a.x),
       a.y + fraction * (b.y - a.y),
       NormalizeAngle(a.theta + fraction * NormalizeAngle(b.theta - a.theta)));
+}
+
+std::vector<Eigen::Vector2d> HitsOf(const SlamScan& scan) {
+  std::vector<Eigen::Vector2d> hits(scan.hits_in_base.size());
+  for (size_t i = 0; i < hits.size(); ++i) {
+    hits[i] = scan.hits_in_base[i].cast<double>();
+  }
+  return hits;
 }
 
 class Pipeline {
@@ -298,15 +307,82 @@ void Pipeline::Optimize(bool final_pass, nlohmann::json* report) {
 std::vector<StampedPose> Pipeline::ScanPoses() const {
   std::vector<StampedPose> trajectory(scans_.size());
   const int num_keyframes = static_cast<int>(keyframes_.size());
+  const bool point_to_line =
+      options_.refine_all_scans && options_.point_to_line_refinement;
+  // Hits in beam order and their line normals, per keyframe.
+  std::vector<std::vector<Eigen::Vector2d>> keyframe_hits;
+  std::vector<std::vector<Eigen::Vector2d>> keyframe_normals;
+  if (point_to_line) {
+    keyframe_hits.resize(keyframes_.size());
+    keyframe_normals.resize(keyframes_.size());
+    for (int k = 0; k < num_keyframes; ++k) {
+      keyframe_hits[k] = HitsOf(scans_[keyframes_[k]]);
+      keyframe_normals[k] =
+          FitScanNormals(keyframe_hits[k], options_.point_to_line);
+    }
+  }
+  // The keyframe poses the line maps are built with: the graph's, then
+  // (with more passes) each pass's refined keyframes, all at once.
+  std::vector<SE2d> map_poses = poses_;
+  // Lines of keyframes [first, last] but `skip`, in the world frame.
+  auto line_map = [&](int first, int last, int skip) {
+    std::vector<const std::vector<Eigen::Vector2d>*> points, normals;
+    std::vector<SE2d> poses;
+    for (int k = std::max(first, 0); k <= std::min(last, num_keyframes - 1);
+         ++k) {
+      if (k == skip) continue;
+      points.push_back(&keyframe_hits[k]);
+      normals.push_back(&keyframe_normals[k]);
+      poses.push_back(map_poses[k]);
+    }
+    return std::make_unique<PointToLineMap>(
+        points,
+        normals,
+        poses,
+        options_.point_to_line.max_correspondence_meters);
+  };
+  const int line_half = options_.refinement_half_keyframes;
+  // A point-to-line refinement is kept when it moves the pose little.
+  auto refine_lines =
+      [&](const PointToLineMap& map, const SlamScan& scan, const SE2d& pose) {
+        const PointToLineResult refined =
+            RefinePointToLine(map, HitsOf(scan), pose, options_.point_to_line);
+        const SE2d correction = pose.between(refined.world_from_scan);
+        if (refined.success && std::hypot(correction.x, correction.y) < 0.1 &&
+            std::abs(correction.theta) < DegreesToRadians(3.0)) {
+          return refined.world_from_scan;
+        }
+        return pose;
+      };
+
+  if (point_to_line && options_.refine_keyframes) {
+    for (int pass = 1; pass < options_.refinement_passes; ++pass) {
+      std::vector<SE2d> refined(map_poses.size());
+      for (int k = 0; k < num_keyframes; ++k) {
+        refined[k] = refine_lines(*line_map(k - line_half, k + line_half, k),
+                                  scans_[keyframes_[k]],
+                                  poses_[k]);
+      }
+      map_poses = std::move(refined);
+    }
+  }
+
   int a = 0;  // last keyframe at or before scan i
   const LikelihoodGrid* grid = nullptr;
   std::unique_ptr<LikelihoodGrid> local;
+  std::unique_ptr<PointToLineMap> lines;
   int grid_for = -1;
+  int lines_for = -1;
   for (int i = 0; i < static_cast<int>(scans_.size()); ++i) {
     while (a + 1 < num_keyframes && keyframes_[a + 1] <= i) ++a;
     trajectory[i].timestamp_ns = scans_[i].timestamp_ns;
     if (keyframes_[a] == i) {
-      trajectory[i].world_from_base = poses_[a];
+      SE2d pose = poses_[a];
+      if (point_to_line && options_.refine_keyframes) {
+        pose = refine_lines(
+            *line_map(a - line_half, a + line_half, a), scans_[i], pose);
+      }
+      trajectory[i].world_from_base = pose;
       continue;
     }
     const SE2d from_a =
@@ -346,6 +422,13 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
           std::hypot(correction.x, correction.y) < 0.1 &&
           std::abs(correction.theta) < DegreesToRadians(3.0)) {
         pose = poses_[a] * refined.map_from_scan;
+      }
+      if (point_to_line) {
+        if (lines_for != a) {
+          lines = line_map(a - line_half, a + 1 + line_half, -1);
+          lines_for = a;
+        }
+        pose = refine_lines(*lines, scans_[i], pose);
       }
     }
     trajectory[i].world_from_base = pose;

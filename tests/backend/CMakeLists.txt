@@ -1,6 +1,7 @@
 # Back-end tests and benchmarks.
 stripeslam_add_test(NAME scan_matching_test
   SRCS scan_matching/scan_matcher_test.cc
+       scan_matching/point_to_line_matcher_test.cc
   LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME map_test
   SRCS map/occupancy_grid_test.cc map/map_reader_test.cc

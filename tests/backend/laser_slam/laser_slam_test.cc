@@ -112,13 +112,17 @@ TEST(LaserSlamOptions, LoadsYamlAndRejectsBadValues) {
   const YAML::Node node = YAML::Load(
       "laser_slam:\n  keyframe_distance_meters: 0.5\n  loop_closure: false\n"
       "  sequential: {min_score: 0.4, linear_window_meters: 0.1}\n"
-      "  grid: {resolution_meters: 0.03}\n");
+      "  grid: {resolution_meters: 0.03}\n"
+      "  refinement_passes: 3\n"
+      "  point_to_line: {huber_meters: 0.01}\n");
   const LaserSlamOptions options = LoadLaserSlamOptions(node, "test.yaml");
   EXPECT_DOUBLE_EQ(options.keyframe_distance_meters, 0.5);
   EXPECT_FALSE(options.loop_closure);
   EXPECT_DOUBLE_EQ(options.sequential.min_score, 0.4);
   EXPECT_DOUBLE_EQ(options.sequential.correlative.linear_window_meters, 0.1);
   EXPECT_DOUBLE_EQ(options.grid.resolution_meters, 0.03);
+  EXPECT_EQ(options.refinement_passes, 3);
+  EXPECT_DOUBLE_EQ(options.point_to_line.huber_meters, 0.01);
   EXPECT_EQ(options.local_map_keyframes,
             LaserSlamOptions{}.local_map_keyframes);
   EXPECT_THROW(LoadLaserSlamOptions(YAML::Load("keyframe_distance_meters: x"),
@@ -126,6 +130,9 @@ TEST(LaserSlamOptions, LoadsYamlAndRejectsBadValues) {
                InputError);
   EXPECT_THROW(LoadLaserSlamOptions(YAML::Load("keyframe_distance_meters: -1"),
                                     "bad.yaml"),
+               InputError);
+  EXPECT_THROW(LoadLaserSlamOptions(
+                   YAML::Load("point_to_line: {huber_meters: 0}"), "bad.yaml"),
                InputError);
 }
 
