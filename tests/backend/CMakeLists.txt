@@ -23,6 +23,15 @@ stripeslam_add_test(NAME posegraph_test
   LINK_LIBS stripeslam_backend)
 stripeslam_add_test(NAME posegraph_dataset_test
   SRCS posegraph/pose_graph_dataset_test.cc posegraph/synthetic_pose_graph.cc
+       posegraph/robust_dataset_check.cc
+  LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME posegraph_robust_manhattan20_test
+  SRCS posegraph/robust_manhattan_20_test.cc posegraph/synthetic_pose_graph.cc
+       posegraph/robust_dataset_check.cc
+  LINK_LIBS stripeslam_backend)
+stripeslam_add_test(NAME posegraph_robust_manhattan50_test
+  SRCS posegraph/robust_manhattan_50_test.cc posegraph/synthetic_pose_graph.cc
+       posegraph/robust_dataset_check.cc
   LINK_LIBS stripeslam_backend)
 stripeslam_add_benchmark(NAME posegraph_benchmark
   SRCS posegraph_benchmark.cc posegraph/synthetic_pose_graph.cc

@@ -4,7 +4,7 @@
 // run without sanitizers (they take minutes under ASan).
 #include "backend/posegraph/pose_graph_optimizer.h"
 #include "frontend/io/pose_graph_file.h"
-#include "tests/backend/posegraph/synthetic_pose_graph.h"
+#include "tests/backend/posegraph/robust_dataset_check.h"
 #include "tests/support/sanitizers.h"
 
 #include <gtest/gtest.h>
@@ -17,7 +17,7 @@ namespace {
 
 using testing::kSanitized;
 
-const std::string kSeSync = "../shared/data/posegraph-2d-sesync/";
+const std::string kSeSync = testing::kSeSyncGraphs;
 
 bool Present(const std::string& path) { return std::filesystem::exists(path); }
 
@@ -82,50 +82,21 @@ TEST(PoseGraphDatasets, Chi2OptimumOnIntelAndIllConditionedIntel) {
 
 // Robust mode with false loop closures making up 20% and 50% of all loop
 // closures: the true edges' chi2 stays within 1% of the clean optimum.
-void ExpectRobust(const std::string& file) {
-  PoseGraph2D clean = ReadPoseGraphFile(kSeSync + file);
-  const size_t num_true = clean.edges.size();
-  PoseGraph2D reference = clean;
-  const double clean_chi2 =
-      OptimizePoseGraph(PoseGraphOptions(), &reference).final_chi2;
-  for (double fraction : {0.2, 0.5}) {
-    SCOPED_TRACE(file + " outliers " + std::to_string(fraction));
-    PoseGraph2D graph = clean;
-    testing::AddFalseLoopClosures(fraction, 2024, &graph);
-    PoseGraphOptions options;
-    options.robust = true;
-    const PoseGraphReport report = OptimizePoseGraph(options, &graph);
-    double true_chi2 = 0;
-    for (size_t e = 0; e < num_true; ++e) {
-      true_chi2 += EdgeChi2(graph, graph.edges[e]);
-    }
-    EXPECT_NEAR(true_chi2, clean_chi2, 0.01 * clean_chi2);
-    EXPECT_GE(report.rejected_loop_closures,
-              static_cast<int>(graph.edges.size() - num_true));
-  }
-}
-
+// manhattan has its own binaries (robust_manhattan_{20,50}_test.cc).
 // CSAIL: the GNC classification keeps 2 false loop closures at 20%, which
 // the data snooping removes.
 TEST(PoseGraphDatasets, RobustOnCsail) {
   if (!Present(kSeSync)) GTEST_SKIP() << "../shared/data not present";
   if (kSanitized) GTEST_SKIP() << "too slow under sanitizers";
-  ExpectRobust("CSAIL.g2o");
+  testing::ExpectRobustOnSeSyncGraph("CSAIL.g2o", 0.2);
+  testing::ExpectRobustOnSeSyncGraph("CSAIL.g2o", 0.5);
 }
 
 TEST(PoseGraphDatasets, RobustOnIntel) {
   if (!Present(kSeSync)) GTEST_SKIP() << "../shared/data not present";
   if (kSanitized) GTEST_SKIP() << "too slow under sanitizers";
-  ExpectRobust("intel.g2o");
-}
-
-// The odometry chain of manhattan drifts far: the robust initialization's
-// rotation step drops ~5% of the true loop closures (105 at 20% false, 144
-// at 50%), which readmission by LoopClosureConsistency brings back. ~11 s.
-TEST(PoseGraphDatasets, RobustOnManhattan) {
-  if (!Present(kSeSync)) GTEST_SKIP() << "../shared/data not present";
-  if (kSanitized) GTEST_SKIP() << "too slow under sanitizers";
-  ExpectRobust("manhattan.g2o");
+  testing::ExpectRobustOnSeSyncGraph("intel.g2o", 0.2);
+  testing::ExpectRobustOnSeSyncGraph("intel.g2o", 0.5);
 }
 
 }  // namespace
