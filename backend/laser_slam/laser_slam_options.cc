@@ -139,6 +139,7 @@ LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
        &o.loop_consistency_keyframes);
   Read(node, "loop_consistency_meters", source, &o.loop_consistency_meters);
   Read(node, "loop_consistency_radians", source, &o.loop_consistency_radians);
+  Read(node, "loop_point_to_line", source, &o.loop_point_to_line);
   Read(node, "loop_information_scale", source, &o.loop_information_scale);
   Read(node, "loop_loss_scale", source, &o.loop_loss_scale);
   Read(node, "rejection_chi2", source, &o.rejection_chi2);
@@ -149,6 +150,7 @@ LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
   Read(node, "max_iterations", source, &o.max_iterations);
   Read(node, "num_threads", source, &o.num_threads);
   Read(node, "refine_all_scans", source, &o.refine_all_scans);
+  Read(node, "sequential_point_to_line", source, &o.sequential_point_to_line);
   Read(node, "point_to_line_refinement", source, &o.point_to_line_refinement);
   Read(node, "refine_keyframes", source, &o.refine_keyframes);
   Read(node, "refinement_half_keyframes", source, &o.refinement_half_keyframes);

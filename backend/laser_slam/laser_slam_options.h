@@ -34,6 +34,10 @@ struct LaserSlamOptions {
   // Sequential matching on/off: off keeps odometry between keyframes
   // (stripe submaps overlap too little for an unbiased match).
   bool sequential_matching = true;
+  // Then point-to-line ICP of the keyframe's hits against the lines of the
+  // same local-map keyframes (`point_to_line` options); the edge keeps the
+  // matcher's information.
+  bool sequential_point_to_line = true;
 
   // Odometry edges (always added, weak): sigma = base + rate * motion.
   double odometry_sigma_meters = 0.05;
@@ -68,6 +72,10 @@ struct LaserSlamOptions {
   int loop_query_keyframes = 0;
   double loop_consistency_meters = 0.1;
   double loop_consistency_radians = DegreesToRadians(3.0);
+  // Refine a verified loop closure by point-to-line ICP of the keyframe's
+  // hits against the lines of the submap's keyframes (scans without hits,
+  // e.g. stripe submaps, stay as matched).
+  bool loop_point_to_line = true;
   // Information of a loop closure = matcher information * this.
   double loop_information_scale = 1.0;
 

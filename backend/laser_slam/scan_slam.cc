@@ -100,6 +100,41 @@ class Pipeline {
     return *submaps_.front().second;
   }
 
+  // Lines of keyframes [first, last] but `skip`, placed by `poses`.
+  std::unique_ptr<PointToLineMap> LineMap(
+      int first, int last, int skip, const std::vector<SE2d>& poses) const {
+    const int num_keyframes = static_cast<int>(keyframes_.size());
+    std::vector<const std::vector<Eigen::Vector2d>*> points, normals;
+    std::vector<SE2d> placed;
+    for (int k = std::max(first, 0); k <= std::min(last, num_keyframes - 1);
+         ++k) {
+      if (k == skip) continue;
+      points.push_back(&keyframe_hits_[k]);
+      normals.push_back(&keyframe_normals_[k]);
+      placed.push_back(poses[k]);
+    }
+    return std::make_unique<PointToLineMap>(
+        points,
+        normals,
+        placed,
+        options_.point_to_line.max_correspondence_meters);
+  }
+
+  // Point-to-line ICP of a scan's hits from `pose`; kept when it moves the
+  // pose less than 0.1 m / 3 degrees.
+  SE2d RefineOnLines(const PointToLineMap& map,
+                     const SlamScan& scan,
+                     const SE2d& pose) const {
+    const PointToLineResult refined =
+        RefinePointToLine(map, HitsOf(scan), pose, options_.point_to_line);
+    const SE2d correction = pose.between(refined.world_from_scan);
+    if (refined.success && std::hypot(correction.x, correction.y) < 0.1 &&
+        std::abs(correction.theta) < DegreesToRadians(3.0)) {
+      return refined.world_from_scan;
+    }
+    return pose;
+  }
+
   void SelectKeyframes();
   void FrontEnd(nlohmann::json* report);
   void TryLoopClosure(int k);
@@ -111,6 +146,10 @@ class Pipeline {
   std::vector<int> keyframes_;   // scan index of each keyframe
   std::vector<double> travel_;   // odometry path length at keyframes
   std::vector<SE2d> poses_;      // keyframe world_from_base
+  // Hits in beam order and their line normals, per keyframe (empty unless
+  // a point-to-line stage is on).
+  std::vector<std::vector<Eigen::Vector2d>> keyframe_hits_;
+  std::vector<std::vector<Eigen::Vector2d>> keyframe_normals_;
   std::vector<PoseGraphEdge> edges_;
   std::vector<std::string> edge_kinds_;
   std::vector<bool> active_;
@@ -137,6 +176,17 @@ void Pipeline::SelectKeyframes() {
       travel += std::hypot(motion.x, motion.y);
       keyframes_.push_back(i);
       travel_.push_back(travel);
+    }
+  }
+  if ((options_.refine_all_scans && options_.point_to_line_refinement) ||
+      (options_.sequential_matching && options_.sequential_point_to_line) ||
+      options_.loop_point_to_line) {
+    keyframe_hits_.resize(keyframes_.size());
+    keyframe_normals_.resize(keyframes_.size());
+    for (size_t k = 0; k < keyframes_.size(); ++k) {
+      keyframe_hits_[k] = HitsOf(scans_[keyframes_[k]]);
+      keyframe_normals_[k] =
+          FitScanNormals(keyframe_hits_[k], options_.point_to_line);
     }
   }
 }
@@ -179,6 +229,13 @@ void Pipeline::FrontEnd(nlohmann::json* report) {
     }
     if (match.success) {
       poses_[k] = world_from_previous * match.map_from_scan;
+      if (options_.sequential_point_to_line) {
+        poses_[k] = RefineOnLines(
+            *LineMap(k - options_.local_map_keyframes, k - 1, -1, poses_),
+            scans_[keyframes_[k]],
+            poses_[k]);
+        match.map_from_scan = world_from_previous.between(poses_[k]);
+      }
       PoseGraphEdge edge;
       edge.from = k - 1;
       edge.to = k;
@@ -255,10 +312,21 @@ void Pipeline::TryLoopClosure(int k) {
       ++loop_rejected_by_verification_;
       continue;
     }
+    SE2d submap_from_scan = check.submap_from_scan;
+    if (options_.loop_point_to_line && !keyframe_hits_.empty()) {
+      const SE2d world_from_scan =
+          RefineOnLines(*LineMap(j - options_.submap_half_keyframes,
+                                 j + options_.submap_half_keyframes,
+                                 -1,
+                                 poses_),
+                        scans_[keyframes_[k]],
+                        poses_[j] * submap_from_scan);
+      submap_from_scan = poses_[j].between(world_from_scan);
+    }
     PoseGraphEdge edge;
     edge.from = j;
     edge.to = k;
-    edge.measurement = check.submap_from_scan;
+    edge.measurement = submap_from_scan;
     edge.information = check.information;
     edge.loop_closure = true;
     edges_.push_back(edge);
@@ -309,50 +377,17 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
   const int num_keyframes = static_cast<int>(keyframes_.size());
   const bool point_to_line =
       options_.refine_all_scans && options_.point_to_line_refinement;
-  // Hits in beam order and their line normals, per keyframe.
-  std::vector<std::vector<Eigen::Vector2d>> keyframe_hits;
-  std::vector<std::vector<Eigen::Vector2d>> keyframe_normals;
-  if (point_to_line) {
-    keyframe_hits.resize(keyframes_.size());
-    keyframe_normals.resize(keyframes_.size());
-    for (int k = 0; k < num_keyframes; ++k) {
-      keyframe_hits[k] = HitsOf(scans_[keyframes_[k]]);
-      keyframe_normals[k] =
-          FitScanNormals(keyframe_hits[k], options_.point_to_line);
-    }
-  }
   // The keyframe poses the line maps are built with: the graph's, then
   // (with more passes) each pass's refined keyframes, all at once.
   std::vector<SE2d> map_poses = poses_;
-  // Lines of keyframes [first, last] but `skip`, in the world frame.
   auto line_map = [&](int first, int last, int skip) {
-    std::vector<const std::vector<Eigen::Vector2d>*> points, normals;
-    std::vector<SE2d> poses;
-    for (int k = std::max(first, 0); k <= std::min(last, num_keyframes - 1);
-         ++k) {
-      if (k == skip) continue;
-      points.push_back(&keyframe_hits[k]);
-      normals.push_back(&keyframe_normals[k]);
-      poses.push_back(map_poses[k]);
-    }
-    return std::make_unique<PointToLineMap>(
-        points,
-        normals,
-        poses,
-        options_.point_to_line.max_correspondence_meters);
+    return LineMap(first, last, skip, map_poses);
   };
   const int line_half = options_.refinement_half_keyframes;
   // A point-to-line refinement is kept when it moves the pose little.
   auto refine_lines =
       [&](const PointToLineMap& map, const SlamScan& scan, const SE2d& pose) {
-        const PointToLineResult refined =
-            RefinePointToLine(map, HitsOf(scan), pose, options_.point_to_line);
-        const SE2d correction = pose.between(refined.world_from_scan);
-        if (refined.success && std::hypot(correction.x, correction.y) < 0.1 &&
-            std::abs(correction.theta) < DegreesToRadians(3.0)) {
-          return refined.world_from_scan;
-        }
-        return pose;
+        return RefineOnLines(map, scan, pose);
       };
 
   if (point_to_line && options_.refine_keyframes) {

@@ -11,8 +11,8 @@ namespace stripeslam {
 struct PointToLineOptions {
   // Points within this distance (along the beam order) of each other shape
   // the local line of a map point.
-  double normal_radius_meters = 0.15;
-  int normal_half_window = 3;  // beams either side considered
+  double normal_radius_meters = 0.3;
+  int normal_half_window = 6;  // beams either side considered
   // A map point's line is kept when its spread across the line is below
   // this fraction of the spread along it (a corner or clutter has none).
   double max_normal_flatness = 0.1;

@@ -101,7 +101,7 @@ TEST(PointToLine, RecoversThePoseAgainstOtherScansLines) {
   EXPECT_NEAR(result.world_from_scan.y, truth.y, 0.002);
   EXPECT_NEAR(
       result.world_from_scan.theta, truth.theta, DegreesToRadians(0.05));
-  EXPECT_LT(result.rms_meters, 0.003);
+  EXPECT_LT(result.rms_meters, 0.01);  // corners: lines fitted across them
   EXPECT_GT(result.matched, static_cast<int>(query.size() / 2));
 }
 
