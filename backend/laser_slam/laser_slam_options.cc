@@ -151,6 +151,14 @@ LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
   Read(node, "num_threads", source, &o.num_threads);
   Read(node, "refine_all_scans", source, &o.refine_all_scans);
   Read(node, "sequential_point_to_line", source, &o.sequential_point_to_line);
+  Read(node,
+       "sequential_point_to_line_information",
+       source,
+       &o.sequential_point_to_line_information);
+  Read(node,
+       "sequential_point_to_line_sigma_meters",
+       source,
+       &o.sequential_point_to_line_sigma_meters);
   Read(node, "point_to_line_refinement", source, &o.point_to_line_refinement);
   Read(node, "refine_keyframes", source, &o.refine_keyframes);
   Read(node, "refinement_half_keyframes", source, &o.refinement_half_keyframes);

@@ -38,6 +38,12 @@ struct LaserSlamOptions {
   // same local-map keyframes (`point_to_line` options); the edge keeps the
   // matcher's information.
   bool sequential_point_to_line = true;
+  // Then the edge's information from the point-to-line Hessian instead:
+  // H / sequential_point_to_line_sigma_meters^2 (neighbouring beams are
+  // correlated, so the sigma is above the range noise), covariance floored
+  // by sequential.min_sigma_*.
+  bool sequential_point_to_line_information = true;
+  double sequential_point_to_line_sigma_meters = 0.03;
 
   // Odometry edges (always added, weak): sigma = base + rate * motion.
   double odometry_sigma_meters = 0.05;

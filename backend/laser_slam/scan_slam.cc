@@ -6,6 +6,8 @@
 #include "backend/scan_matching/scan_matcher.h"
 #include "frontend/util/progress.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -124,15 +126,37 @@ class Pipeline {
   // pose less than 0.1 m / 3 degrees.
   SE2d RefineOnLines(const PointToLineMap& map,
                      const SlamScan& scan,
-                     const SE2d& pose) const {
+                     const SE2d& pose,
+                     Eigen::Matrix3d* hessian = nullptr) const {
     const PointToLineResult refined =
         RefinePointToLine(map, HitsOf(scan), pose, options_.point_to_line);
     const SE2d correction = pose.between(refined.world_from_scan);
     if (refined.success && std::hypot(correction.x, correction.y) < 0.1 &&
         std::abs(correction.theta) < DegreesToRadians(3.0)) {
+      if (hessian != nullptr) *hessian = refined.hessian;
       return refined.world_from_scan;
     }
     return pose;
+  }
+
+  // The information of the relative pose previous -> current from the
+  // point-to-line Hessian over the current world pose: the relative
+  // translation is the world one rotated by -theta_previous.
+  Eigen::Matrix3d SequentialLineInformation(const Eigen::Matrix3d& hessian,
+                                            double previous_theta) const {
+    Eigen::Matrix3d b = Eigen::Matrix3d::Identity();
+    b.topLeftCorner<2, 2>() =
+        Eigen::Rotation2Dd(previous_theta).toRotationMatrix();
+    const double sigma = options_.sequential_point_to_line_sigma_meters;
+    Eigen::Matrix3d information = b.transpose() * hessian * b / (sigma * sigma);
+    information.diagonal().array() += 1e-6;
+    Eigen::Matrix3d covariance = information.inverse();
+    const CeresScanMatcherOptions& floor = options_.sequential.ceres;
+    covariance(0, 0) += floor.min_sigma_meters * floor.min_sigma_meters;
+    covariance(1, 1) += floor.min_sigma_meters * floor.min_sigma_meters;
+    covariance(2, 2) += floor.min_sigma_radians * floor.min_sigma_radians;
+    information = covariance.inverse();
+    return 0.5 * (information + information.transpose());
   }
 
   void SelectKeyframes();
@@ -230,11 +254,18 @@ void Pipeline::FrontEnd(nlohmann::json* report) {
     if (match.success) {
       poses_[k] = world_from_previous * match.map_from_scan;
       if (options_.sequential_point_to_line) {
+        Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
         poses_[k] = RefineOnLines(
             *LineMap(k - options_.local_map_keyframes, k - 1, -1, poses_),
             scans_[keyframes_[k]],
-            poses_[k]);
+            poses_[k],
+            &hessian);
         match.map_from_scan = world_from_previous.between(poses_[k]);
+        if (options_.sequential_point_to_line_information &&
+            !hessian.isZero()) {
+          match.information =
+              SequentialLineInformation(hessian, world_from_previous.theta);
+        }
       }
       PoseGraphEdge edge;
       edge.from = k - 1;

@@ -151,6 +151,7 @@ PointToLineResult RefinePointToLine(
       sum_r2 += r * r;
     }
     result.matched = matched;
+    result.hessian = h;
     result.rms_meters = matched > 0 ? std::sqrt(sum_r2 / matched) : 0.0;
     if (matched < std::max(min_matched, 3)) return result;
     h.diagonal().array() += 1e-9;

@@ -63,6 +63,9 @@ struct PointToLineResult {
   SE2d world_from_scan;
   int matched = 0;
   double rms_meters = 0.0;  // of the matched point-to-line distances
+  // Gauss-Newton Hessian sum_i w_i J_i^T J_i (J_i: d distance / d (x, y,
+  // theta) of the world pose) of the last iteration, Huber weights w_i.
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
 };
 
 // Fits the local lines of one scan's points (in beam order): one entry per
