@@ -35,8 +35,7 @@ struct LaserSlamOptions {
   // (stripe submaps overlap too little for an unbiased match).
   bool sequential_matching = true;
   // Then point-to-line ICP of the keyframe's hits against the lines of the
-  // same local-map keyframes (`point_to_line` options); the edge keeps the
-  // matcher's information.
+  // same local-map keyframes (`point_to_line` options).
   bool sequential_point_to_line = true;
   // Then the edge's information from the point-to-line Hessian instead:
   // H / sequential_point_to_line_sigma_meters^2 (neighbouring beams are
