@@ -140,6 +140,10 @@ LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
   Read(node, "loop_consistency_meters", source, &o.loop_consistency_meters);
   Read(node, "loop_consistency_radians", source, &o.loop_consistency_radians);
   Read(node, "loop_point_to_line", source, &o.loop_point_to_line);
+  Read(node,
+       "loop_point_to_line_information",
+       source,
+       &o.loop_point_to_line_information);
   Read(node, "loop_information_scale", source, &o.loop_information_scale);
   Read(node, "loop_loss_scale", source, &o.loop_loss_scale);
   Read(node, "rejection_chi2", source, &o.rejection_chi2);

@@ -81,6 +81,9 @@ struct LaserSlamOptions {
   // hits against the lines of the submap's keyframes (scans without hits,
   // e.g. stripe submaps, stay as matched).
   bool loop_point_to_line = true;
+  // Its information then from the ICP Hessian as for sequential edges
+  // (sequential_point_to_line_sigma_meters), times loop_information_scale.
+  bool loop_point_to_line_information = false;
   // Information of a loop closure = matcher information * this.
   double loop_information_scale = 1.0;
 

@@ -344,21 +344,28 @@ void Pipeline::TryLoopClosure(int k) {
       continue;
     }
     SE2d submap_from_scan = check.submap_from_scan;
+    Eigen::Matrix3d information = check.information;
     if (options_.loop_point_to_line && !keyframe_hits_.empty()) {
+      Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
       const SE2d world_from_scan =
           RefineOnLines(*LineMap(j - options_.submap_half_keyframes,
                                  j + options_.submap_half_keyframes,
                                  -1,
                                  poses_),
                         scans_[keyframes_[k]],
-                        poses_[j] * submap_from_scan);
+                        poses_[j] * submap_from_scan,
+                        &hessian);
       submap_from_scan = poses_[j].between(world_from_scan);
+      if (options_.loop_point_to_line_information && !hessian.isZero()) {
+        information = options_.loop_information_scale *
+                      SequentialLineInformation(hessian, poses_[j].theta);
+      }
     }
     PoseGraphEdge edge;
     edge.from = j;
     edge.to = k;
     edge.measurement = submap_from_scan;
-    edge.information = check.information;
+    edge.information = information;
     edge.loop_closure = true;
     edges_.push_back(edge);
     edge_kinds_.push_back("loop_closure");
