@@ -47,6 +47,8 @@ const std::map<std::string, Field>& Fields() {
       {"max_range_m", MakeField(&O::max_range_m)},
       {"submap_seconds", MakeField(&O::submap_seconds)},
       {"keyframe_seconds", MakeField(&O::keyframe_seconds)},
+      {"incremental_step_seconds", MakeField(&O::incremental_step_seconds)},
+      {"incremental_window_seconds", MakeField(&O::incremental_window_seconds)},
       {"em_iterations", MakeField(&O::em_iterations)},
       {"association_radius_start_m", MakeField(&O::association_radius_start_m)},
       {"association_radius_end_m", MakeField(&O::association_radius_end_m)},

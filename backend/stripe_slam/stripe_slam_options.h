@@ -35,6 +35,12 @@ struct StripeSmoothingOptions {
   double submap_seconds = 2.0;
   double keyframe_seconds = 0.2;
 
+  // Before the EM rounds the keyframes enter incremental_step_seconds at a
+  // time, the last incremental_window_seconds solved against the past
+  // (calibration held); 0 starts the EM rounds from stage 1 directly.
+  double incremental_step_seconds = 2.0;
+  double incremental_window_seconds = 6.0;
+
   // EM rounds of re-association and re-solving, and the association radius
   // schedule (linear from start to end).
   int em_iterations = 3;

@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sys/resource.h>
 
@@ -72,6 +73,15 @@ Eigen::Matrix3d UpperSqrtInformation(const Eigen::Matrix3d& information) {
       0.5 * (information + information.transpose()));
   return llt.matrixU();  // SᵀS = Ω
 }
+
+// Which keyframes a solve sees: [0, end) take part, those before
+// first_free are held (keyframe 0 always: the gauge); calibrate false
+// holds the calibration blocks (not the odometry block).
+struct RoundScope {
+  int first_free = 1;
+  int end = std::numeric_limits<int>::max();
+  bool calibrate = true;
+};
 
 class StripeSmoother {
  public:
@@ -335,6 +345,7 @@ class StripeSmoother {
     floor_search_candidates_ = search.candidates;
     floor_search_inliers_ = search.inliers;
     if (!search.found) return;
+    floor_plane_found_ = true;
     floor_ = search.floor_hit;
     const Eigen::Vector3d delta = geometry_.laser.DeltaOf(search.plane);
     std::copy(delta.data(), delta.data() + 3, variables_.laser.begin());
@@ -441,7 +452,9 @@ class StripeSmoother {
   // the current estimate, split into floor hits (returned in `floor`) and
   // wall points, the wall points associated within `radius_m`.
   std::vector<PointAssociation> AssociateAtCurrentEstimate(
-      double radius_m, std::vector<bool>* floor) const {
+      double radius_m,
+      std::vector<bool>* floor,
+      const RoundScope& scope = RoundScope()) const {
     std::vector<Eigen::Vector2d> points;
     std::vector<bool> valid;
     std::vector<double> heights;
@@ -450,6 +463,7 @@ class StripeSmoother {
     floor->assign(observations_.size(), false);
     for (size_t i = 0; i < observations_.size(); ++i) {
       if (!valid[i] || !in_problem_[i]) continue;
+      if (observations_[i].keyframe >= scope.end) continue;
       (*floor)[i] = std::abs(heights[i]) < options_.floor_height_m;
       wall[i] = IsWallHeight(heights[i]);
     }
@@ -458,10 +472,79 @@ class StripeSmoother {
     association.normal_radius_m = options_.normal_radius_m;
     association.min_pan_separation_rad = options_.min_pan_separation_rad;
     association.model_sigma_m = options_.model_sigma_m;
-    return AssociatePoints(observations_, points, wall, association);
+    std::vector<PointAssociation> associations =
+        AssociatePoints(observations_, points, wall, association);
+    // Pairs between held keyframes only would constrain nothing.
+    associations.erase(
+        std::remove_if(associations.begin(),
+                       associations.end(),
+                       [&](const PointAssociation& a) {
+                         return std::max(observations_[a.a].keyframe,
+                                         observations_[a.b].keyframe) <
+                                scope.first_free;
+                       }),
+        associations.end());
+    return associations;
+  }
+
+  // Before the EM rounds, the keyframes are brought in a few seconds at a
+  // time: each new stretch is placed by odometry from the already-solved
+  // past, then the last window is solved against everything before it
+  // (calibration held, the odometry block free: with the nominal heading
+  // drift held the windows inherit its bias). Over a whole room odometry
+  // drifts by degrees, centimetres on a wall a metre away: outside the
+  // association radius, so the full problem started from odometry keeps
+  // that drift; over a few seconds it does not.
+  void IncrementalPass() {
+    const double step_s = options_.incremental_step_seconds;
+    if (step_s <= 0 || keyframes_.size() < 3) return;
+    const int64_t step_ns = static_cast<int64_t>(step_s * 1e9);
+    const int64_t window_ns =
+        static_cast<int64_t>(options_.incremental_window_seconds * 1e9);
+    const int n = static_cast<int>(keyframes_.size());
+    Progress progress("incremental", n);
+    int end = 1;
+    while (end < n) {
+      const int64_t end_ns = AnchorTime(keyframes_[end - 1]) + step_ns;
+      while (end < n && AnchorTime(keyframes_[end]) <= end_ns) ++end;
+      RoundScope scope;
+      scope.end = end;
+      scope.calibrate = false;
+      scope.first_free = 1;
+      while (scope.first_free < end - 1 &&
+             AnchorTime(keyframes_[scope.first_free]) <
+                 AnchorTime(keyframes_[end - 1]) - window_ns) {
+        ++scope.first_free;
+      }
+      const SE2d before = PoseOf(variables_.poses[end - 1]);
+      std::vector<bool> floor;
+      const std::vector<PointAssociation> associations =
+          AssociateAtCurrentEstimate(
+              options_.association_radius_start_m, &floor, scope);
+      SolveRound(associations, floor, scope);
+      // Later keyframes follow the last solved one rigidly.
+      const SE2d correction =
+          PoseOf(variables_.poses[end - 1]) * before.inverse();
+      for (int k = end; k < n; ++k) {
+        const SE2d moved = correction * PoseOf(variables_.poses[k]);
+        variables_.poses[k] = {moved.x, moved.y, moved.theta};
+      }
+      progress.Update(end);
+    }
+    progress.Finish();
   }
 
   void Optimize() {
+    // The pass holds the calibration, so it needs one the floor has
+    // anchored: from the nominal one (plane 3.9 degrees off on seed 31,
+    // `--calibration fixed` or no floor hits) the windows inherit its bias
+    // and the run drifts 0.1-0.3 m. Stage 1's loop closures already bound
+    // the drift, and a pass that holds the past cannot spread them over
+    // the loop (docs/results.md).
+    incremental_pass_ = Refining() && floor_plane_found_ &&
+                        loop_closures_.empty() && options_.em_iterations > 0 &&
+                        options_.incremental_step_seconds > 0;
+    if (incremental_pass_) IncrementalPass();
     const int rounds = options_.em_iterations;
     Progress progress("smoothing", rounds);
     for (int round = 0; round < rounds; ++round) {
@@ -482,7 +565,8 @@ class StripeSmoother {
   }
 
   void SolveRound(const std::vector<PointAssociation>& associations,
-                  const std::vector<bool>& floor) {
+                  const std::vector<bool>& floor,
+                  const RoundScope& scope = RoundScope()) {
     ceres::Problem::Options problem_options;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
@@ -494,13 +578,17 @@ class StripeSmoother {
     problem.AddParameterBlock(mount, 6);
     problem.AddParameterBlock(ground, 3);
     problem.AddParameterBlock(odometry, kOdometrySize);
-    for (auto& pose : variables_.poses)
-      problem.AddParameterBlock(pose.data(), 3);
-    problem.SetParameterBlockConstant(variables_.poses[0].data());
+    const int end = std::min<int>(scope.end, variables_.poses.size());
+    for (int k = 0; k < end; ++k) {
+      problem.AddParameterBlock(variables_.poses[k].data(), 3);
+      if (k < scope.first_free) {
+        problem.SetParameterBlockConstant(variables_.poses[k].data());
+      }
+    }
 
     // Odometry between consecutive anchors (Gaussian: odometry is not where
     // outliers come from).
-    for (size_t k = 0; k + 1 < keyframes_.size(); ++k) {
+    for (int k = std::max(scope.first_free - 1, 0); k + 1 < end; ++k) {
       const RelativeMotion& step = odometry_steps_[k];
       const Eigen::Matrix3d information =
           (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
@@ -516,6 +604,10 @@ class StripeSmoother {
     // Loop closures: robust.
     ceres::CauchyLoss loop_loss(1.0);
     for (const PoseGraphEdge& closure : loop_closures_) {
+      if (std::max(closure.from, closure.to) >= end ||
+          std::max(closure.from, closure.to) < scope.first_free) {
+        continue;
+      }
       problem.AddResidualBlock(
           RelativePoseResidual::Create(
               closure.measurement, UpperSqrtInformation(closure.information)),
@@ -525,13 +617,14 @@ class StripeSmoother {
     }
     // Point-to-line associations and floor hits: robust.
     ceres::CauchyLoss point_loss(options_.robust_scale);
-    AddMeasurementResiduals(associations,
-                            Refining() ? floor : std::vector<bool>(),
-                            &point_loss,
-                            &problem);
+    AddMeasurementResiduals(
+        associations,
+        Refining() && scope.calibrate ? floor : std::vector<bool>(),
+        &point_loss,
+        &problem);
     AddPriors(&problem);
     BoundToPriors(&problem);
-    if (!Refining()) {
+    if (!Refining() || !scope.calibrate) {
       problem.SetParameterBlockConstant(laser);
       problem.SetParameterBlockConstant(mount);
       problem.SetParameterBlockConstant(ground);
@@ -895,6 +988,7 @@ class StripeSmoother {
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
+    report["incremental_pass"] = incremental_pass_;
     report["scale_fixed_by"] = Refining() && last_floor_hits_ > 0
                                    ? "floor hits"
                                    : "motion model prior";
@@ -917,7 +1011,9 @@ class StripeSmoother {
   std::vector<FrameRecord> frames_;
   std::vector<StripeObservation> observations_;
   std::vector<bool> in_problem_;
-  std::vector<bool> floor_;  // floor hits (free space, metric anchor)
+  std::vector<bool> floor_;         // floor hits (free space, metric anchor)
+  bool floor_plane_found_ = false;  // the floor-hit search fitted a plane
+  bool incremental_pass_ = false;   // IncrementalPass ran
   std::vector<LinearizedPoint> linearized_;  // per observation, one round
   // The odometry block the joint rounds estimated (reported).
   std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
