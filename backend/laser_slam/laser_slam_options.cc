@@ -167,6 +167,14 @@ LaserSlamOptions LoadLaserSlamOptions(const YAML::Node& root,
   Read(node, "refine_keyframes", source, &o.refine_keyframes);
   Read(node, "refinement_half_keyframes", source, &o.refinement_half_keyframes);
   Read(node, "refinement_passes", source, &o.refinement_passes);
+  Read(node,
+       "refinement_revisit_radius_meters",
+       source,
+       &o.refinement_revisit_radius_meters);
+  Read(node,
+       "refinement_revisit_keyframes",
+       source,
+       &o.refinement_revisit_keyframes);
   ReadPointToLine(node["point_to_line"], source, &o.point_to_line);
   if (!(o.keyframe_distance_meters > 0) || o.local_map_keyframes < 1 ||
       o.submap_stride < 1 || o.loop_closure_every_n_keyframes < 1) {

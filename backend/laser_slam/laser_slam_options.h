@@ -109,6 +109,10 @@ struct LaserSlamOptions {
   // Passes > 1 rebuild the line maps from the previous pass's refined
   // keyframes (all at once, so the order does not matter).
   int refinement_passes = 2;
+  // Also the lines of up to this many keyframes of other visits whose pose
+  // lies within the radius of the refined keyframe (0: none).
+  double refinement_revisit_radius_meters = 0.0;
+  int refinement_revisit_keyframes = 20;
   PointToLineOptions point_to_line;
 
   bool quiet = false;  // progress bars

@@ -103,18 +103,26 @@ class Pipeline {
   }
 
   // Lines of keyframes [first, last] but `skip`, placed by `poses`.
+  // With `extra`, those keyframes as well.
   std::unique_ptr<PointToLineMap> LineMap(
-      int first, int last, int skip, const std::vector<SE2d>& poses) const {
+      int first,
+      int last,
+      int skip,
+      const std::vector<SE2d>& poses,
+      const std::vector<int>& extra = {}) const {
     const int num_keyframes = static_cast<int>(keyframes_.size());
     std::vector<const std::vector<Eigen::Vector2d>*> points, normals;
     std::vector<SE2d> placed;
-    for (int k = std::max(first, 0); k <= std::min(last, num_keyframes - 1);
-         ++k) {
-      if (k == skip) continue;
+    const auto add = [&](int k) {
       points.push_back(&keyframe_hits_[k]);
       normals.push_back(&keyframe_normals_[k]);
       placed.push_back(poses[k]);
+    };
+    for (int k = std::max(first, 0); k <= std::min(last, num_keyframes - 1);
+         ++k) {
+      if (k != skip) add(k);
     }
+    for (int k : extra) add(k);
     return std::make_unique<PointToLineMap>(
         points,
         normals,
@@ -418,8 +426,35 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
   // The keyframe poses the line maps are built with: the graph's, then
   // (with more passes) each pass's refined keyframes, all at once.
   std::vector<SE2d> map_poses = poses_;
+  // Keyframes of other visits near keyframe a (outside [first, last]),
+  // nearest first, at most refinement_revisit_keyframes.
+  auto revisits = [&](int a, int first, int last) {
+    std::vector<std::pair<double, int>> near;
+    const double radius = options_.refinement_revisit_radius_meters;
+    if (radius <= 0 || options_.refinement_revisit_keyframes <= 0)
+      return std::vector<int>{};
+    for (int k = 0; k < num_keyframes; ++k) {
+      if (k >= first && k <= last) continue;
+      const double d =
+          (map_poses[k].translation() - map_poses[a].translation()).norm();
+      if (d <= radius) near.emplace_back(d, k);
+    }
+    std::sort(near.begin(), near.end());
+    std::vector<int> extra;
+    for (const auto& [d, k] : near) {
+      if (static_cast<int>(extra.size()) >=
+          options_.refinement_revisit_keyframes)
+        break;
+      extra.push_back(k);
+    }
+    return extra;
+  };
+  // The lines of keyframes [first, last] but `skip`, and of the revisits
+  // near the keyframe refined (`skip`, or the window's centre).
   auto line_map = [&](int first, int last, int skip) {
-    return LineMap(first, last, skip, map_poses);
+    const int centre =
+        std::clamp(skip >= 0 ? skip : (first + last) / 2, 0, num_keyframes - 1);
+    return LineMap(first, last, skip, map_poses, revisits(centre, first, last));
   };
   const int line_half = options_.refinement_half_keyframes;
   // A point-to-line refinement is kept when it moves the pose little.
