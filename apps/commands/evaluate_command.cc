@@ -10,7 +10,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 namespace stripeslam {
@@ -20,6 +22,20 @@ struct EvaluateArgs {
   std::string out, relations, groundtruth;
   bool json = false;
 };
+
+// ipc minus logger time of a CARMEN result (report.json `clock`), if the
+// log had logger timestamps; a missing or unreadable report has none.
+std::optional<double> LoggerOffsetSeconds(const std::string& report_path) {
+  std::ifstream in(report_path);
+  if (!in) return std::nullopt;
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  if (!report.is_object()) return std::nullopt;
+  const auto clock = report.find("clock");
+  if (clock == report.end() || !clock->is_object()) return std::nullopt;
+  const auto offset = clock->find("logger_offset_seconds");
+  if (offset == clock->end() || !offset->is_number()) return std::nullopt;
+  return offset->get<double>();
+}
 
 int RunEvaluate(const EvaluateArgs& args) {
   namespace fs = std::filesystem;
@@ -44,9 +60,19 @@ int RunEvaluate(const EvaluateArgs& args) {
 
   if (!args.relations.empty()) {
     const std::vector<Relation> relations = ReadRelationFile(args.relations);
-    const RelationMetric metric = EvaluateRelations(trajectory, relations);
+    const ClockedRelationMetric clocked = EvaluateRelationsOnEitherClock(
+        trajectory,
+        relations,
+        LoggerOffsetSeconds((fs::path(args.out) / "report.json").string()));
+    const RelationMetric& metric = clocked.metric;
     json["relations"] = metric.ToJson();
     json["relations"]["file"] = args.relations;
+    json["relations"]["clock"] = clocked.clock;
+    if (clocked.clock == "logger") {
+      text +=
+          "relation times read as logger timestamps (seconds since the log "
+          "started): on the ipc clock most were outside the trajectory\n";
+    }
     std::snprintf(line,
                   sizeof(line),
                   "relations %s: %d evaluated, %d missing\n"

@@ -135,4 +135,25 @@ RelationMetric EvaluateRelations(const std::vector<StampedPose>& trajectory,
   return metric;
 }
 
+ClockedRelationMetric EvaluateRelationsOnEitherClock(
+    const std::vector<StampedPose>& trajectory,
+    const std::vector<Relation>& relations,
+    std::optional<double> logger_offset_seconds) {
+  ClockedRelationMetric result;
+  result.metric = EvaluateRelations(trajectory, relations);
+  if (!logger_offset_seconds || result.metric.missing == 0) return result;
+  const int64_t offset_ns = std::llround(*logger_offset_seconds * 1e9);
+  std::vector<Relation> shifted = relations;
+  for (Relation& relation : shifted) {
+    relation.t1_ns += offset_ns;
+    relation.t2_ns += offset_ns;
+  }
+  const RelationMetric on_logger = EvaluateRelations(trajectory, shifted);
+  if (on_logger.count > result.metric.count) {
+    result.metric = on_logger;
+    result.clock = "logger";
+  }
+  return result;
+}
+
 }  // namespace stripeslam

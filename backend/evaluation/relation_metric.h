@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,19 @@ struct RelationMetric {
 // norm of the error's translation, rotational error its absolute angle.
 RelationMetric EvaluateRelations(const std::vector<StampedPose>& trajectory,
                                  const std::vector<Relation>& relations);
+
+// Relation files count time "as in the log", and a CARMEN log line has two
+// clocks: the ipc timestamp (the trajectory's) and the logger timestamp
+// (seconds since logging started). With `logger_offset_seconds` (ipc minus
+// logger, report.json `clock`) the relations are also read on the logger
+// clock, and the clock that finds more of them wins (ties: ipc).
+struct ClockedRelationMetric {
+  RelationMetric metric;
+  std::string clock = "ipc";  // or "logger"
+};
+ClockedRelationMetric EvaluateRelationsOnEitherClock(
+    const std::vector<StampedPose>& trajectory,
+    const std::vector<Relation>& relations,
+    std::optional<double> logger_offset_seconds);
 
 }  // namespace stripeslam

@@ -63,6 +63,19 @@ SmoothingResult SmoothCarmenLog(const CarmenLog& log,
   report["bad_frames"] = 0;
   report["odometry_messages"] = log.odometry.size();
   report["skipped_lines"] = log.skipped_lines;
+  // ipc minus logger time (median over the scans): `evaluate` reads
+  // relation files on either clock.
+  std::vector<double> offsets;
+  for (const CarmenLaserScan& scan : log.scans) {
+    if (std::isfinite(scan.logger_seconds)) {
+      offsets.push_back(scan.timestamp_ns * 1e-9 - scan.logger_seconds);
+    }
+  }
+  if (!offsets.empty()) {
+    std::nth_element(
+        offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
+    report["clock"]["logger_offset_seconds"] = offsets[offsets.size() / 2];
+  }
   return result;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <zlib.h>
 
@@ -124,6 +125,8 @@ class Tokens {
   const char* end_;
 };
 
+constexpr double kNoLoggerTime = std::numeric_limits<double>::quiet_NaN();
+
 class LineParser {
  public:
   LineParser(const std::string& path,
@@ -177,6 +180,21 @@ class LineParser {
       Fail("bad timestamp '" + text + "' for " + what);
     }
     return nanoseconds;
+  }
+
+  // The optional `host logger_timestamp` pair after the ipc timestamp:
+  // NaN when absent or not a number (older logs end at the ipc time).
+  double TrailingLoggerSeconds() {
+    const char* token;
+    size_t length;
+    if (!tokens_.Next(&token, &length)) return kNoLoggerTime;  // host
+    if (!tokens_.Next(&token, &length)) return kNoLoggerTime;
+    const std::string text(token, length);
+    char* parse_end = nullptr;
+    const double value = std::strtod(text.c_str(), &parse_end);
+    return parse_end == text.c_str() + text.size() && std::isfinite(value)
+               ? value
+               : kNoLoggerTime;
   }
 
   [[noreturn]] void Fail(const std::string& what) {
@@ -263,6 +281,7 @@ CarmenLaserScan ParseOldLaser(LineParser* parser,
   scan.laser_pose = ReadPose(parser, "laser pose");
   scan.odometry_pose = ReadPose(parser, "odometry pose");
   scan.timestamp_ns = parser->TimestampNs("ipc_timestamp");
+  scan.logger_seconds = parser->TrailingLoggerSeconds();
   scan.start_angle_radians = -kPi / 2;
   scan.angular_resolution_radians = count % 2 == 1 && count > 1
                                         ? kPi / (count - 1)
@@ -301,6 +320,7 @@ CarmenLaserScan ParseRobotLaser(LineParser* parser, int line) {
     parser->Double(field);
   }
   scan.timestamp_ns = parser->TimestampNs("ipc_timestamp");
+  scan.logger_seconds = parser->TrailingLoggerSeconds();
   if (!(scan.angular_resolution_radians > 0) || !(scan.max_range_meters > 0)) {
     parser->Fail("angular_resolution and max_range must be positive");
   }

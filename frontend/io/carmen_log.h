@@ -3,6 +3,7 @@
 #include "frontend/geometry/se2.h"
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,9 @@ namespace stripeslam {
 // One laser message of a CARMEN log (FLASER, RLASER or ROBOTLASER1).
 struct CarmenLaserScan {
   int64_t timestamp_ns = 0;  // ipc_timestamp [s] * 1e9, rounded
+  // The trailing logger_timestamp [s since logging started]; NaN when the
+  // line has none. Some relation files count time on this clock.
+  double logger_seconds = std::numeric_limits<double>::quiet_NaN();
   double start_angle_radians =
       -kPi / 2;  // angle of ranges[0] in the laser frame
   double angular_resolution_radians = kPi / 180;

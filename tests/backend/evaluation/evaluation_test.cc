@@ -71,6 +71,38 @@ TEST(Evaluation, RelationErrorOfPerfectTrajectoryIsZero) {
   EXPECT_NEAR(off.translation_mean_meters, 0.1 / (relations.size() - 1), 1e-9);
 }
 
+TEST(Evaluation, RelationsOnTheLoggerClockAreFound) {
+  const std::vector<StampedPose> trajectory = Circle(50);  // from t = 1 s
+  const int64_t logger_offset_ns = 400000000;  // ipc - logger = 0.4 s
+  std::vector<Relation> relations;
+  for (size_t i = 0; i + 3 < trajectory.size(); i += 3) {
+    relations.push_back({trajectory[i].timestamp_ns - logger_offset_ns,
+                         trajectory[i + 3].timestamp_ns - logger_offset_ns,
+                         trajectory[i].world_from_base.between(
+                             trajectory[i + 3].world_from_base),
+                         0});
+  }
+  // On the ipc clock the early relations fall before the trajectory and
+  // the others compare poses 0.4 s apart.
+  const ClockedRelationMetric ipc =
+      EvaluateRelationsOnEitherClock(trajectory, relations, std::nullopt);
+  EXPECT_EQ(ipc.clock, "ipc");
+  EXPECT_GT(ipc.metric.missing, 0);
+  const ClockedRelationMetric logger =
+      EvaluateRelationsOnEitherClock(trajectory, relations, 0.4);
+  EXPECT_EQ(logger.clock, "logger");
+  EXPECT_EQ(logger.metric.missing, 0);
+  EXPECT_EQ(logger.metric.count, static_cast<int>(relations.size()));
+  EXPECT_NEAR(logger.metric.translation_mean_meters, 0.0, 1e-9);
+  // Relations already on the ipc clock stay there.
+  for (Relation& r : relations) {
+    r.t1_ns += logger_offset_ns;
+    r.t2_ns += logger_offset_ns;
+  }
+  EXPECT_EQ(EvaluateRelationsOnEitherClock(trajectory, relations, 0.4).clock,
+            "ipc");
+}
+
 TEST(Evaluation, PoseAtInterpolatesAndReadsRelationFiles) {
   const std::vector<StampedPose> trajectory = {
       {1000000000LL, SE2d(0, 0, 3.1)}, {2000000000LL, SE2d(1, 2, -3.1)}};

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <bzlib.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,20 @@ void ExpectSmallLog(const CarmenLog& log) {
   EXPECT_NEAR(robot.angular_resolution_radians, 0.017453, 1e-9);
   EXPECT_NEAR(robot.robot_from_laser.x, 0.22, 1e-9);
   EXPECT_EQ(robot.timestamp_ns, 1232658478161285000LL);
+  EXPECT_NEAR(flaser.logger_seconds, 0.1, 1e-12);
+  EXPECT_NEAR(robot.logger_seconds, 0.5, 1e-12);
+}
+
+TEST(CarmenLog, LoggerTimestampIsOptional) {
+  const auto path = TempPath("no_logger.log");
+  WriteFile(path,
+            "FLASER 2 1.0 2.0 0.0 0.0 0.0 0.0 0.0 0.0 976052857.5\n"
+            "FLASER 2 1.0 2.0 0.0 0.0 0.0 0.0 0.0 0.0 976052857.6 host x\n");
+  const CarmenLog log = ReadCarmenLog(path.string());
+  ASSERT_EQ(log.scans.size(), 2u);
+  EXPECT_TRUE(std::isnan(log.scans[0].logger_seconds));
+  EXPECT_TRUE(std::isnan(log.scans[1].logger_seconds));
+  std::filesystem::remove(path);
 }
 
 TEST(CarmenLog, ReadsPlainGzipAndBzip2Alike) {
