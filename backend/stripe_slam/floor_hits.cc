@@ -8,8 +8,9 @@
 namespace stripeslam {
 namespace {
 
-// Where the observation's camera ray meets the floor (z = 0 in base), in
-// the laser's frame; false if the ray does not reach the floor in range.
+// Where the observation's camera ray meets the floor (z = 0 in base), and
+// the camera centre, both in the laser's frame; false if the ray does not
+// reach the floor in range.
 bool FloorPointInLaserFrame(const StripeGeometry& geometry,
                             const StripeObservation& obs,
                             const double* mount,
@@ -32,9 +33,10 @@ bool FloorPointInLaserFrame(const StripeGeometry& geometry,
     return false;
   }
   if (geometry.laser_frame == "body") {
-    *point = body_from_cam.translation +
-             t * (body_from_cam.rotation * obs.ray_in_cam);
+    *camera = body_from_cam.translation;
+    *point = *camera + t * (body_from_cam.rotation * obs.ray_in_cam);
   } else {
+    *camera = Eigen::Vector3d::Zero();
     *point = t * obs.ray_in_cam;
   }
   return true;
