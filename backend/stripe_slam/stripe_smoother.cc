@@ -638,7 +638,8 @@ class StripeSmoother {
     ceres::Solve(solver, &problem, &summary);
     last_summary_ = summary.BriefReport();
     iterations_ += static_cast<int>(summary.iterations.size());
-    if (first_cost_ < 0) first_cost_ = summary.initial_cost;
+    // The report's initial cost is the whole problem's, not a window's.
+    if (first_cost_ < 0 && scope.calibrate) first_cost_ = summary.initial_cost;
     final_cost_ = summary.final_cost;
     termination_ = ceres::TerminationTypeToString(summary.termination_type);
   }
