@@ -47,6 +47,13 @@ SE2d Blend(const SE2d& a, const SE2d& b, double fraction) {
       NormalizeAngle(a.theta + fraction * NormalizeAngle(b.theta - a.theta)));
 }
 
+// A refinement is kept only when it moves the pose less than 0.1 m and 3
+// degrees: a larger jump is a wrong match, not a correction.
+bool SmallCorrection(const SE2d& correction) {
+  return std::hypot(correction.x, correction.y) < 0.1 &&
+         std::abs(correction.theta) < DegreesToRadians(3.0);
+}
+
 std::vector<Eigen::Vector2d> HitsOf(const SlamScan& scan) {
   std::vector<Eigen::Vector2d> hits(scan.hits_in_base.size());
   for (size_t i = 0; i < hits.size(); ++i) {
@@ -130,17 +137,16 @@ class Pipeline {
         options_.point_to_line.max_correspondence_meters);
   }
 
-  // Point-to-line ICP of a scan's hits from `pose`; kept when it moves the
-  // pose less than 0.1 m / 3 degrees.
+  // Point-to-line ICP of a scan's hits (beam order) from `pose`; kept when
+  // the correction is small (SmallCorrection).
   SE2d RefineOnLines(const PointToLineMap& map,
-                     const SlamScan& scan,
+                     const std::vector<Eigen::Vector2d>& hits,
                      const SE2d& pose,
                      Eigen::Matrix3d* hessian = nullptr) const {
     const PointToLineResult refined =
-        RefinePointToLine(map, HitsOf(scan), pose, options_.point_to_line);
-    const SE2d correction = pose.between(refined.world_from_scan);
-    if (refined.success && std::hypot(correction.x, correction.y) < 0.1 &&
-        std::abs(correction.theta) < DegreesToRadians(3.0)) {
+        RefinePointToLine(map, hits, pose, options_.point_to_line);
+    if (refined.success &&
+        SmallCorrection(pose.between(refined.world_from_scan))) {
       if (hessian != nullptr) *hessian = refined.hessian;
       return refined.world_from_scan;
     }
@@ -265,7 +271,7 @@ void Pipeline::FrontEnd(nlohmann::json* report) {
         Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
         poses_[k] = RefineOnLines(
             *LineMap(k - options_.local_map_keyframes, k - 1, -1, poses_),
-            scans_[keyframes_[k]],
+            keyframe_hits_[k],
             poses_[k],
             &hessian);
         match.map_from_scan = world_from_previous.between(poses_[k]);
@@ -360,7 +366,7 @@ void Pipeline::TryLoopClosure(int k) {
                                  j + options_.submap_half_keyframes,
                                  -1,
                                  poses_),
-                        scans_[keyframes_[k]],
+                        keyframe_hits_[k],
                         poses_[j] * submap_from_scan,
                         &hessian);
       submap_from_scan = poses_[j].between(world_from_scan);
@@ -457,19 +463,14 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
     return LineMap(first, last, skip, map_poses, revisits(centre, first, last));
   };
   const int line_half = options_.refinement_half_keyframes;
-  // A point-to-line refinement is kept when it moves the pose little.
-  auto refine_lines =
-      [&](const PointToLineMap& map, const SlamScan& scan, const SE2d& pose) {
-        return RefineOnLines(map, scan, pose);
-      };
 
   if (point_to_line && options_.refine_keyframes) {
     for (int pass = 1; pass < options_.refinement_passes; ++pass) {
       std::vector<SE2d> refined(map_poses.size());
       for (int k = 0; k < num_keyframes; ++k) {
-        refined[k] = refine_lines(*line_map(k - line_half, k + line_half, k),
-                                  scans_[keyframes_[k]],
-                                  poses_[k]);
+        refined[k] = RefineOnLines(*line_map(k - line_half, k + line_half, k),
+                                   keyframe_hits_[k],
+                                   poses_[k]);
       }
       map_poses = std::move(refined);
     }
@@ -487,8 +488,9 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
     if (keyframes_[a] == i) {
       SE2d pose = poses_[a];
       if (point_to_line && options_.refine_keyframes) {
-        pose = refine_lines(
-            *line_map(a - line_half, a + line_half, a), scans_[i], pose);
+        pose = RefineOnLines(*line_map(a - line_half, a + line_half, a),
+                             keyframe_hits_[a],
+                             pose);
       }
       trajectory[i].world_from_base = pose;
       continue;
@@ -527,8 +529,7 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
                                                      options_.sequential.ceres);
       const SE2d correction = a_from_scan.between(refined.map_from_scan);
       if (refined.score >= options_.sequential.min_score &&
-          std::hypot(correction.x, correction.y) < 0.1 &&
-          std::abs(correction.theta) < DegreesToRadians(3.0)) {
+          SmallCorrection(correction)) {
         pose = poses_[a] * refined.map_from_scan;
       }
       if (point_to_line) {
@@ -536,7 +537,7 @@ std::vector<StampedPose> Pipeline::ScanPoses() const {
           lines = line_map(a - line_half, a + 1 + line_half, -1);
           lines_for = a;
         }
-        pose = refine_lines(*lines, scans_[i], pose);
+        pose = RefineOnLines(*lines, HitsOf(scans_[i]), pose);
       }
     }
     trajectory[i].world_from_base = pose;
