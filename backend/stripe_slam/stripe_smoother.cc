@@ -510,7 +510,6 @@ class StripeSmoother {
       RoundScope scope;
       scope.end = end;
       scope.calibrate = false;
-      scope.first_free = 1;
       while (scope.first_free < end - 1 &&
              AnchorTime(keyframes_[scope.first_free]) <
                  AnchorTime(keyframes_[end - 1]) - window_ns) {
