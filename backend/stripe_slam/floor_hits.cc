@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -170,6 +171,27 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
   search.inliers = static_cast<int>(best.size());
   search.rms_m = std::sqrt(sum_squares / static_cast<double>(best.size()));
   return search;
+}
+
+void ClearFloorHitsNextToWalls(
+    const std::vector<StripeObservation>& observations,
+    const std::vector<bool>& wall,
+    int margin,
+    std::vector<bool>* floor) {
+  if (margin <= 0) return;
+  const int n = static_cast<int>(observations.size());
+  std::vector<bool> clear(n, false);
+  for (int i = 0; i < n; ++i) {
+    if (!wall[i]) continue;
+    const int frame = observations[i].frame;
+    for (int j = std::max(0, i - margin); j <= std::min(n - 1, i + margin);
+         ++j) {
+      if (observations[j].frame == frame) clear[j] = true;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (clear[i]) (*floor)[i] = false;
+  }
 }
 
 }  // namespace stripeslam

@@ -54,4 +54,17 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
                              const LaserPlaned& prior_plane,
                              const FloorHitSearchOptions& options);
 
+// Clears the floor hits within `margin` observations of a wall point
+// (`wall`) of the same frame; a frame's observations are contiguous and in
+// column order. Where the stripe climbs from the floor onto a wall, the
+// first wall columns sit millimetres above the floor, inside any floor band
+// and always above the floor: taken for floor hits they lift the floor, and
+// with it the plane offset and the body height that the floor ties
+// together.
+void ClearFloorHitsNextToWalls(
+    const std::vector<StripeObservation>& observations,
+    const std::vector<bool>& wall,
+    int margin,
+    std::vector<bool>* floor);
+
 }  // namespace stripeslam

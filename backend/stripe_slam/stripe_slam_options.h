@@ -28,6 +28,10 @@ struct StripeSmoothingOptions {
   int column_stride = 8;     // use every n-th detected column
   double min_quality = 0.2;  // detections below are dropped
   double max_range_m = 1.2;  // points farther from the camera dropped
+  // Half window of a local quadratic fit that denoises the head joints
+  // (time_series_smoothing.h); 0 (the default) uses the readings as they
+  // are (docs/config.md says when it helps and when it does not).
+  double joint_smoothing_seconds = 0.0;
 
   // Stage 1 matches submaps of this many seconds of frames, placed inside
   // by short-term odometry; the joint rounds give every keyframe of
@@ -54,6 +58,9 @@ struct StripeSmoothingOptions {
   // calibration) is a floor hit; wall points just above the floor fall
   // inside too, always on the high side.
   double floor_height_m = 0.005;
+  // Floor hits this many detected columns or fewer from a point above the
+  // map's floor band (1.5 cm) in their frame are dropped (floor_hits.h).
+  int floor_wall_margin_columns = 8;
   double robust_scale = 2.0;  // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 

@@ -10,6 +10,7 @@
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
+#include "frontend/io/time_series_smoothing.h"
 #include "frontend/odometry/odometry_motion_model.h"
 #include "frontend/range/triangulation_range_model.h"
 #include "frontend/stripe/stripe_detector.h"
@@ -90,6 +91,8 @@ class StripeSmoother {
       : options_(options) {
     const auto start = Clock::now();
     run_ = ReadRecordedRun(folder);
+    run_.joints =
+        SmoothTimeSeries(run_.joints, options_.joint_smoothing_seconds);
     geometry_.chain = run_.config.chain;
     geometry_.laser = LaserPlaneParameterization(run_.laser.plane);
     geometry_.laser_frame = run_.laser.frame;
@@ -355,11 +358,13 @@ class StripeSmoother {
   // (odometry between submaps, verified loop closures, robust pose graph)
   // at the current calibration; gives the poses the joint problem starts
   // from and its loop closures.
-  void SubmapSlam() {
+  std::vector<SE2d> SubmapSlam(const std::vector<SE2d>& submap_odometry = {}) {
     std::vector<SlamScan> scans(submaps_.size());
     for (size_t k = 0; k < submaps_.size(); ++k) {
       scans[k].timestamp_ns = AnchorTime(submaps_[k]);
-      scans[k].odometry = PoseOf(initial_submap_poses_[k]);
+      scans[k].odometry = submap_odometry.empty()
+                              ? PoseOf(initial_submap_poses_[k])
+                              : submap_odometry[k];
       if (k > 0) {
         scans[k].has_odometry_covariance = true;
         scans[k].odometry_covariance = submap_steps_[k - 1].covariance;
@@ -407,6 +412,11 @@ class StripeSmoother {
       if (edge.from != edge.to) loop_closures_.push_back(edge);
     }
     slam_report_ = result.report;
+    std::vector<SE2d> solved;
+    for (const auto& pose : result.trajectory) {
+      solved.push_back(pose.world_from_base);
+    }
+    return solved;
   }
 
   // Wall points are those the map draws as hits: a floor point's height
@@ -460,13 +470,19 @@ class StripeSmoother {
     std::vector<double> heights;
     ProjectAll(&points, &valid, &heights);
     std::vector<bool> wall(observations_.size(), false);
+    // Every point (not only the problem's) above the map's floor band.
+    std::vector<bool> above_floor(observations_.size(), false);
+    const double floor_band = StripeMapPointOptions().max_floor_height_meters;
     floor->assign(observations_.size(), false);
     for (size_t i = 0; i < observations_.size(); ++i) {
-      if (!valid[i] || !in_problem_[i]) continue;
-      if (observations_[i].keyframe >= scope.end) continue;
+      if (!valid[i]) continue;
+      above_floor[i] = heights[i] > floor_band;
+      if (!in_problem_[i] || observations_[i].keyframe >= scope.end) continue;
       (*floor)[i] = std::abs(heights[i]) < options_.floor_height_m;
       wall[i] = IsWallHeight(heights[i]);
     }
+    ClearFloorHitsNextToWalls(
+        observations_, above_floor, options_.floor_wall_margin_columns, floor);
     AssociationOptions association;
     association.radius_m = radius_m;
     association.normal_radius_m = options_.normal_radius_m;
@@ -485,6 +501,31 @@ class StripeSmoother {
                        }),
         associations.end());
     return associations;
+  }
+
+  // Stage 1 again, its odometry replaced by the incremental pass's
+  // trajectory: that has the heading drift of the walk mostly removed, so
+  // revisits land within the loop search radius that raw odometry (degrees
+  // off per metre) leaves them outside of, and the pose graph starts from
+  // the pass's poses.
+  void SubmapSlamFromCurrentPoses() {
+    std::vector<SE2d> submap_odometry;
+    submap_odometry.reserve(submaps_.size());
+    for (const FrameGroup& submap : submaps_) {
+      submap_odometry.push_back(FramePose(
+          variables_.poses, submap.anchor_frame, variables_.odometry.data()));
+    }
+    const std::vector<std::array<double, 3>> passed = variables_.poses;
+    const std::vector<SE2d> solved = SubmapSlam(submap_odometry);
+    // Each keyframe keeps its place from the pass inside its submap and
+    // moves with the submap's correction: placing it by odometry from the
+    // submap's anchor would undo the pass within every 2 s.
+    for (size_t k = 0; k < keyframes_.size(); ++k) {
+      const int j = frames_[keyframes_[k].anchor_frame].submap;
+      const SE2d moved =
+          solved[j] * submap_odometry[j].inverse() * PoseOf(passed[k]);
+      variables_.poses[k] = {moved.x, moved.y, moved.theta};
+    }
   }
 
   // Before the EM rounds, the keyframes are brought in a few seconds at a
@@ -537,13 +578,20 @@ class StripeSmoother {
     // The pass holds the calibration, so it needs one the floor has
     // anchored: from the nominal one (plane 3.9 degrees off on seed 31,
     // `--calibration fixed` or no floor hits) the windows inherit its bias
-    // and the run drifts 0.1-0.3 m. Stage 1's loop closures already bound
-    // the drift, and a pass that holds the past cannot spread them over
-    // the loop (docs/results.md).
+    // and the run drifts 0.1-0.3 m (docs/results.md).
     incremental_pass_ = Refining() && floor_plane_found_ &&
-                        loop_closures_.empty() && options_.em_iterations > 0 &&
+                        options_.em_iterations > 0 &&
                         options_.incremental_step_seconds > 0;
-    if (incremental_pass_) IncrementalPass();
+    if (incremental_pass_) {
+      // Stage 1's loop closures were searched from raw odometry, which
+      // misses revisits on new seeds (whole loop route, seed 73: 1 closure,
+      // 0.19 m). The pass holds the past, so it cannot spread a closure
+      // over its loop: it runs without them, and they are searched again
+      // from its trajectory.
+      loop_closures_.clear();
+      IncrementalPass();
+      if (options_.loop_closure) SubmapSlamFromCurrentPoses();
+    }
     const int rounds = options_.em_iterations;
     Progress progress("smoothing", rounds);
     for (int round = 0; round < rounds; ++round) {

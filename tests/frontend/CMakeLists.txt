@@ -3,7 +3,8 @@ stripeslam_add_test(NAME geometry_test
        geometry/pinhole_camera_test.cc geometry/laser_plane_test.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME recorded_run_test
-  SRCS io/recorded_run_test.cc io/csv_reader_test.cc ../support/sample_run.cc
+  SRCS io/recorded_run_test.cc io/csv_reader_test.cc
+       io/time_series_smoothing_test.cc ../support/sample_run.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME carmen_log_test
   SRCS io/carmen_log_test.cc
