@@ -123,7 +123,7 @@ class StripeSmoother {
     InitializeVariables();
     start = Clock::now();
     FindFloorHitsFirst();
-    SubmapSlam();
+    PlaceKeyframesInSubmaps(SubmapSlam());
     stage_seconds_["submap_slam"] = SecondsSince(start);
     start = Clock::now();
     Optimize();
@@ -140,7 +140,7 @@ class StripeSmoother {
       std::copy(kNominalOdometry,
                 kNominalOdometry + kOdometrySize,
                 variables_.odometry.begin());
-      SubmapSlam();
+      PlaceKeyframesInSubmaps(SubmapSlam());
       stage_seconds_["submap_slam_final"] = SecondsSince(start);
     }
     return MakeResult();
@@ -356,8 +356,9 @@ class StripeSmoother {
 
   // Stage 1: the submaps as 2D scans through the laser SLAM core
   // (odometry between submaps, verified loop closures, robust pose graph)
-  // at the current calibration; gives the poses the joint problem starts
-  // from and its loop closures.
+  // at the current calibration, from `submap_odometry` (default: the
+  // motion model's). Sets the loop closures and returns the solved submap
+  // poses; the caller places the keyframes.
   std::vector<SE2d> SubmapSlam(const std::vector<SE2d>& submap_odometry = {}) {
     std::vector<SlamScan> scans(submaps_.size());
     for (size_t k = 0; k < submaps_.size(); ++k) {
@@ -391,13 +392,6 @@ class StripeSmoother {
     slam.loop_closure = options_.loop_closure;
     slam.num_threads = options_.threads;
     const SmoothingResult result = SmoothScans(std::move(scans), slam);
-    // Each keyframe placed by odometry in the submap of its anchor frame.
-    for (size_t k = 0; k < keyframes_.size(); ++k) {
-      const int f = keyframes_[k].anchor_frame;
-      const SE2d pose = result.trajectory[frames_[f].submap].world_from_base *
-                        submap_from_frame_[f];
-      variables_.poses[k] = {pose.x, pose.y, pose.theta};
-    }
     // Loop closures between submap anchors, moved to the keyframes holding
     // those anchor frames.
     loop_closures_.clear();
@@ -417,6 +411,17 @@ class StripeSmoother {
       solved.push_back(pose.world_from_base);
     }
     return solved;
+  }
+
+  // Each keyframe placed by odometry in the solved submap of its anchor
+  // frame.
+  void PlaceKeyframesInSubmaps(const std::vector<SE2d>& solved_submaps) {
+    for (size_t k = 0; k < keyframes_.size(); ++k) {
+      const int f = keyframes_[k].anchor_frame;
+      const SE2d pose =
+          solved_submaps[frames_[f].submap] * submap_from_frame_[f];
+      variables_.poses[k] = {pose.x, pose.y, pose.theta};
+    }
   }
 
   // Wall points are those the map draws as hits: a floor point's height
@@ -515,15 +520,14 @@ class StripeSmoother {
       submap_odometry.push_back(FramePose(
           variables_.poses, submap.anchor_frame, variables_.odometry.data()));
     }
-    const std::vector<std::array<double, 3>> passed = variables_.poses;
     const std::vector<SE2d> solved = SubmapSlam(submap_odometry);
     // Each keyframe keeps its place from the pass inside its submap and
-    // moves with the submap's correction: placing it by odometry from the
-    // submap's anchor would undo the pass within every 2 s.
+    // moves with the submap's correction: PlaceKeyframesInSubmaps (by
+    // odometry from the submap's anchor) would undo the pass every 2 s.
     for (size_t k = 0; k < keyframes_.size(); ++k) {
       const int j = frames_[keyframes_[k].anchor_frame].submap;
-      const SE2d moved =
-          solved[j] * submap_odometry[j].inverse() * PoseOf(passed[k]);
+      const SE2d moved = solved[j] * submap_odometry[j].inverse() *
+                         PoseOf(variables_.poses[k]);
       variables_.poses[k] = {moved.x, moved.y, moved.theta};
     }
   }
