@@ -84,6 +84,11 @@ struct RoundScope {
   bool calibrate = true;
 };
 
+// The front end keeps triangulated points up to this multiple of
+// max_range_m at the nominal calibration; the limit itself is applied at
+// the current one.
+constexpr double kFrontEndRangeSlack = 2.0;
+
 class StripeSmoother {
  public:
   StripeSmoother(const std::string& folder,
@@ -158,6 +163,13 @@ class StripeSmoother {
     const StripeDetector detector(detector_options);
     RangeModelOptions range_options;
     range_options.max_range_m = options_.max_range_m;
+    if (options_.range_model == "triangulation") {
+      // The range limit is applied at the current calibration
+      // (PointInBase): at the nominal one, a plane a few degrees off puts
+      // the points of a whole run up to half as far again as they are
+      // (seed 101: 1.25 m for 0.83 m), and a cut there would drop them.
+      range_options.max_range_m *= kFrontEndRangeSlack;
+    }
     std::unique_ptr<RangeModel> model;
     StripeCalibrationState state;
     state.laser_delta = prior_.laser;
@@ -432,14 +444,15 @@ class StripeSmoother {
   }
 
   // The observation's point in base at the current calibration; false
-  // where its ray misses the plane.
+  // where its ray misses the plane or the point lies beyond max_range_m.
   bool PointInBase(const StripeObservation& obs, Eigen::Vector3d* p) const {
     return ObservationPointInBase(geometry_,
                                   obs,
                                   variables_.laser.data(),
                                   variables_.mount.data(),
                                   variables_.ground.data(),
-                                  p);
+                                  p) &&
+           (obs.use_fixed_point || p->head<2>().norm() <= options_.max_range_m);
   }
 
   // Points of every observation in world at the current variables; false

@@ -134,5 +134,33 @@ TEST(StripeSmoother, FloorHitsRecoverThePerturbedLaserPlane) {
   EXPECT_LT(std::abs(estimate.d - truth.d), 2 * smoothing.prior_plane_offset_m);
 }
 
+// The range limit holds at the refined calibration, not the nominal one.
+// Seed 101's true plane is shallower than the nominal (normal z 0.029 vs
+// 0.070): at the nominal plane its room points lie half as far again as
+// they are (1.25 m for 0.83 m): a cut there kept 796 of 4,658 map points
+// over these 60 frames.
+TEST(StripeSmoother, RangeLimitHoldsAtTheRefinedCalibration) {
+  const std::string folder =
+      testing::TemporaryFolder("smoother-range") + "/run";
+  SimulationOptions options;
+  options.scene = "rooms";
+  options.seed = 101;
+  options.frames = 60;
+  SimulateRun(options, folder);
+  StripeSmoothingOptions smoothing;
+  smoothing.em_iterations = 0;
+  smoothing.loop_closure = false;
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  size_t points = 0;
+  for (const auto& scan : result.scans) {
+    for (const auto& p : scan.points_in_base) {
+      EXPECT_LE(p.head<2>().norm(), smoothing.max_range_m + 1e-6);
+    }
+    points += scan.points_in_base.size();
+  }
+  std::printf("%zu points in %zu scans\n", points, result.scans.size());
+  EXPECT_GT(points, 40 * result.scans.size());
+}
+
 }  // namespace
 }  // namespace stripeslam
