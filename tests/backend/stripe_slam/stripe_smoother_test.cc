@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,21 @@ namespace stripeslam {
 namespace {
 
 using testing::kSanitized;
+
+// A simulated run of `frames` frames in a fresh temporary folder; returns
+// the run's folder (its true calibration is beside it, FOLDER.truth.yaml).
+std::string SimulatedRun(const std::string& name,
+                         const std::string& scene,
+                         uint64_t seed,
+                         int frames) {
+  const std::string folder = testing::TemporaryFolder(name) + "/run";
+  SimulationOptions options;
+  options.scene = scene;
+  options.seed = seed;
+  options.frames = frames;
+  SimulateRun(options, folder);
+  return folder;
+}
 
 TEST(StripeSmoother, AllImagesUndecodableIsAClearError) {
   const std::string run =
@@ -36,12 +52,7 @@ TEST(StripeSmoother, AllImagesUndecodableIsAClearError) {
 }
 
 TEST(StripeSmoother, SmoothsAShortSimulatedRunOneRowPerFrame) {
-  const std::string folder = testing::TemporaryFolder("smoother-sim") + "/run";
-  SimulationOptions options;
-  options.scene = "hallway";
-  options.seed = 5;
-  options.frames = 60;
-  SimulateRun(options, folder);
+  const std::string folder = SimulatedRun("smoother-sim", "hallway", 5, 60);
   StripeSmoothingOptions smoothing;
   smoothing.em_iterations = 2;
   smoothing.loop_closure = false;
@@ -74,12 +85,7 @@ TEST(StripeSmoother, SmoothsAShortSimulatedRunOneRowPerFrame) {
 // calibration is anchored; 16 s of walking.
 TEST(StripeSmoother, JointPosesBeatOdometryOnAHallway) {
   if (kSanitized) GTEST_SKIP() << "an accuracy check: too slow under ASan";
-  const std::string folder = testing::TemporaryFolder("smoother-hall") + "/run";
-  SimulationOptions options;
-  options.scene = "hallway";
-  options.seed = 44;
-  options.frames = 240;
-  SimulateRun(options, folder);
+  const std::string folder = SimulatedRun("smoother-hall", "hallway", 44, 240);
   StripeSmoothingOptions smoothing;
   smoothing.loop_closure = false;
   const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
@@ -105,13 +111,7 @@ TEST(StripeSmoother, JointPosesBeatOdometryOnAHallway) {
 // stripe meets the floor within range; seeds whose laser tilts up have no
 // floor hits and keep the prior (not tested here).
 TEST(StripeSmoother, FloorHitsRecoverThePerturbedLaserPlane) {
-  const std::string folder =
-      testing::TemporaryFolder("smoother-floor") + "/run";
-  SimulationOptions options;
-  options.scene = "loop";
-  options.seed = 18;
-  options.frames = 100;
-  SimulateRun(options, folder);
+  const std::string folder = SimulatedRun("smoother-floor", "loop", 18, 100);
   StripeSmoothingOptions smoothing;
   smoothing.em_iterations = 0;
   const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
@@ -140,13 +140,7 @@ TEST(StripeSmoother, FloorHitsRecoverThePerturbedLaserPlane) {
 // they are (1.25 m for 0.83 m): a cut there kept 796 of 4,658 map points
 // over these 60 frames.
 TEST(StripeSmoother, RangeLimitHoldsAtTheRefinedCalibration) {
-  const std::string folder =
-      testing::TemporaryFolder("smoother-range") + "/run";
-  SimulationOptions options;
-  options.scene = "rooms";
-  options.seed = 101;
-  options.frames = 60;
-  SimulateRun(options, folder);
+  const std::string folder = SimulatedRun("smoother-range", "rooms", 101, 60);
   StripeSmoothingOptions smoothing;
   smoothing.em_iterations = 0;
   smoothing.loop_closure = false;
