@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace stripeslam {
 namespace {
@@ -101,46 +104,96 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
     return std::acos(cos_tilt) <= options.max_tilt_from_prior_rad &&
            std::abs(plane.d - prior_plane.d) <= options.max_offset_from_prior_m;
   };
-  // Inliers of a plane, or none when the plane is impossible: a pixel
-  // whose ray meets the floor before it meets the laser plane would be a
-  // stripe seen under the floor. Walls put the floor point beyond the
-  // plane, a wrong plane fitted through such points puts others before it.
-  const double violation_m = 3 * options.inlier_distance_m;
-  const auto inliers_of = [&](const LaserPlaned& plane) {
+  // Inliers of a plane among `indices` (candidates), or none when the
+  // plane is impossible: a pixel whose ray meets the floor before it meets
+  // the laser plane would be a stripe seen under the floor. Walls put the
+  // floor point beyond the plane, a wrong plane fitted through such points
+  // puts others before it.
+  const auto inliers_among = [&](const LaserPlaned& plane,
+                                 const std::vector<int>& indices) {
     std::vector<int> inliers;
     int violations = 0;
-    for (int i = 0; i < search.candidates; ++i) {
+    for (int i : indices) {
       const double distance = plane.Distance(points[i]);
       if (std::abs(distance) < options.inlier_distance_m) {
         inliers.push_back(i);
       } else if (distance * plane.Distance(cameras[i]) > 0 &&
-                 std::abs(distance) > violation_m) {
+                 std::abs(distance) > options.violation_distance_m) {
         ++violations;
       }
     }
-    if (violations > options.max_violation_fraction * search.candidates) {
+    if (violations > options.max_violation_fraction * indices.size()) {
       inliers.clear();
     }
     return inliers;
   };
-  // The prior plane itself competes, so a run with too few floor points
-  // for a sampled plane to win keeps it.
-  std::vector<int> best = inliers_of(prior_plane);
-  LaserPlaned best_plane = prior_plane;
+  std::vector<int> all(search.candidates);
+  std::iota(all.begin(), all.end(), 0);
+  // Floor hits come in runs of columns within a frame, and in runs of
+  // frames while the head looks down. A triple of one candidate, another
+  // of its frame and one of a nearby frame (where the head has panned, so
+  // the three do not lie on one line) is all floor far more often than
+  // three independent draws: a shallow laser meets the floor far away,
+  // where the floor hits are only 6-15 % of the candidates (seeds 101,
+  // 201, 203), and three independent draws all hit it once in 300-5000.
+  std::vector<int> slot_of(search.candidates);
+  std::vector<std::pair<int, int>> slots;  // [begin, end) per frame
+  for (int i = 0; i < search.candidates; ++i) {
+    if (i == 0 ||
+        observations[owner[i]].frame != observations[owner[i - 1]].frame) {
+      slots.push_back({i, i});
+    }
+    slots.back().second = i + 1;
+    slot_of[i] = static_cast<int>(slots.size()) - 1;
+  }
+  // Hypotheses are ranked on an evenly spread subset of the candidates;
+  // the best few are then scored on all of them.
+  const int stride =
+      std::max(1, search.candidates / std::max(1, options.scoring_subset));
+  std::vector<int> subset;
+  for (int i = 0; i < search.candidates; i += stride) subset.push_back(i);
   std::mt19937 random(options.seed);
-  std::uniform_int_distribution<int> pick(0, search.candidates - 1);
+  const auto uniform = [&](int begin, int end) {
+    return std::uniform_int_distribution<int>(begin, end - 1)(random);
+  };
+  const int num_slots = static_cast<int>(slots.size());
+  std::vector<std::pair<int, LaserPlaned>> finalists;  // (subset score, plane)
   for (int iteration = 0; iteration < options.ransac_iterations; ++iteration) {
-    const Eigen::Vector3d& a = points[pick(random)];
-    const Eigen::Vector3d& b = points[pick(random)];
-    const Eigen::Vector3d& c = points[pick(random)];
-    Eigen::Vector3d normal = (b - a).cross(c - a);
+    const int a = uniform(0, search.candidates);
+    const auto [begin, end] = slots[slot_of[a]];
+    if (end - begin < 2) continue;
+    const int b = uniform(begin, end);
+    const int offset = uniform(1, options.neighbour_frames + 1) *
+                       (uniform(0, 2) == 0 ? -1 : 1);
+    const int slot = std::clamp(slot_of[a] + offset, 0, num_slots - 1);
+    if (slot == slot_of[a]) continue;
+    const int c = uniform(slots[slot].first, slots[slot].second);
+    Eigen::Vector3d normal =
+        (points[b] - points[a]).cross(points[c] - points[a]);
     if (normal.norm() < 1e-9) continue;
     LaserPlaned plane;
     plane.normal = normal.normalized();
     if (plane.normal.dot(prior_plane.normal) < 0) plane.normal = -plane.normal;
-    plane.d = -plane.normal.dot(a);
+    plane.d = -plane.normal.dot(points[a]);
     if (!plausible(plane)) continue;
-    std::vector<int> inliers = inliers_of(plane);
+    const int score = static_cast<int>(inliers_among(plane, subset).size());
+    if (score == 0) continue;
+    if (static_cast<int>(finalists.size()) < options.finalists) {
+      finalists.push_back({score, plane});
+    } else {
+      auto worst = std::min_element(
+          finalists.begin(), finalists.end(), [](const auto& x, const auto& y) {
+            return x.first < y.first;
+          });
+      if (score > worst->first) *worst = {score, plane};
+    }
+  }
+  // The prior plane itself competes, so a run with too few floor points
+  // for a sampled plane to win keeps it.
+  std::vector<int> best = inliers_among(prior_plane, all);
+  LaserPlaned best_plane = prior_plane;
+  for (const auto& [score, plane] : finalists) {
+    std::vector<int> inliers = inliers_among(plane, all);
     if (inliers.size() > best.size()) {
       best = std::move(inliers);
       best_plane = plane;
@@ -156,7 +209,7 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
   for (int pass = 0; pass < 2; ++pass) {
     const LaserPlaned refit = FitPlane(points, best, prior_plane.normal);
     if (!plausible(refit)) break;
-    std::vector<int> inliers = inliers_of(refit);
+    std::vector<int> inliers = inliers_among(refit, all);
     if (!enough(inliers.size())) break;
     best_plane = refit;
     best = std::move(inliers);

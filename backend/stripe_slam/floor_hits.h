@@ -18,14 +18,26 @@ struct FloorHitSearchOptions {
   double max_tilt_from_prior_rad = 0.25;
   double max_offset_from_prior_m = 0.02;
   // A plane that puts more than this fraction of the candidates' floor
-  // points before it (stripes under the floor) is impossible.
-  double max_violation_fraction = 0.02;
-  int ransac_iterations = 400;
+  // points more than violation_distance_m before it (stripes under the
+  // floor) is impossible. At the true plane such points are noise: at most
+  // 7 of 105 k candidates on seeds 31-203, against 1.4-5 % for the
+  // tilted planes that collect a hallway's wall points (seed 101 loop).
+  double violation_distance_m = 0.006;
+  double max_violation_fraction = 0.005;
+  int ransac_iterations = 2000;
+  // Triples take their third point from a frame at most this many frames
+  // away from the first two's.
+  int neighbour_frames = 30;
+  // Hypotheses are ranked on about this many candidates; this many of the
+  // best are scored on all of them.
+  int scoring_subset = 4000;
+  int finalists = 8;
   int min_inliers = 200;
   // ... and at least this fraction of the candidates: a run whose laser
   // meets the floor out of range has no floor hits, and a plane through a
-  // few coincidental wall points must not replace the prior.
-  double min_inlier_fraction = 0.15;
+  // few coincidental wall points must not replace the prior. A shallow
+  // laser meets the floor far away: 6-15 % of the candidates.
+  double min_inlier_fraction = 0.05;
   uint32_t seed = 1;
 };
 

@@ -36,6 +36,18 @@ std::string SimulatedRun(const std::string& name,
   return folder;
 }
 
+// The laser plane of a result's calibration.yaml (written beside the run).
+LaserPlaned EstimatedPlane(const SmoothingResult& result,
+                           const std::string& folder) {
+  const std::string path = folder + "/../estimate.yaml";
+  std::ofstream(path) << *result.calibration_yaml;
+  return *ReadCalibrationFile(path).values.laser_plane;
+}
+
+double AngleBetween(const LaserPlaned& a, const LaserPlaned& b) {
+  return std::acos(std::min(1.0, a.normal.dot(b.normal)));
+}
+
 TEST(StripeSmoother, AllImagesUndecodableIsAClearError) {
   const std::string run =
       testing::WriteSampleRun(testing::TemporaryFolder("undecodable"), 4);
@@ -116,22 +128,40 @@ TEST(StripeSmoother, FloorHitsRecoverThePerturbedLaserPlane) {
   smoothing.em_iterations = 0;
   const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
   ASSERT_TRUE(result.calibration_yaml.has_value());
-  const std::string estimate_path = folder + "/../estimate.yaml";
-  std::ofstream(estimate_path) << *result.calibration_yaml;
-  const LaserPlaned estimate =
-      *ReadCalibrationFile(estimate_path).values.laser_plane;
+  const LaserPlaned estimate = EstimatedPlane(result, folder);
   const LaserPlaned truth =
       *ReadCalibrationFile(folder + ".truth.yaml").values.laser_plane;
   const LaserPlaned nominal = ReadRecordedRun(folder, true).laser.plane;
-  const auto angle = [](const LaserPlaned& a, const LaserPlaned& b) {
-    return std::acos(std::min(1.0, a.normal.dot(b.normal)));
-  };
   EXPECT_GT(result.report["floor_search"]["inliers"].get<int>(), 500);
-  EXPECT_LT(angle(estimate, truth), DegreesToRadians(0.5));
-  EXPECT_LT(angle(estimate, truth), 0.5 * angle(nominal, truth));
+  EXPECT_LT(AngleBetween(estimate, truth), DegreesToRadians(0.5));
+  EXPECT_LT(AngleBetween(estimate, truth), 0.5 * AngleBetween(nominal, truth));
   // The offset d is not asserted: the floor fixes d relative to the
   // camera's height, i.e. only together with the body-height bias.
   EXPECT_LT(std::abs(estimate.d - truth.d), 2 * smoothing.prior_plane_offset_m);
+}
+
+// A shallow laser meets the floor far away, where the floor hits are only
+// a few percent of the rays that reach the floor: seed 101's true plane
+// (normal z 0.029 vs nominal 0.070) gives 13 % on this hallway. Three
+// independent RANSAC draws rarely all hit the floor then, and the search
+// used to find nothing and keep the nominal plane, 2.9 degrees off.
+TEST(StripeSmoother, FloorHitsFoundWhenTheLaserMeetsTheFloorFarAway) {
+  const std::string folder =
+      SimulatedRun("smoother-far-floor", "hallway", 101, 100);
+  StripeSmoothingOptions smoothing;
+  smoothing.em_iterations = 0;
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  const int candidates = result.report["floor_search"]["candidates"];
+  const int inliers = result.report["floor_search"]["inliers"];
+  EXPECT_GT(inliers, 500);
+  ASSERT_LT(inliers, 0.2 * candidates)
+      << "the run no longer has a far floor: pick a shallower seed";
+  ASSERT_TRUE(result.calibration_yaml.has_value());
+  const LaserPlaned estimate = EstimatedPlane(result, folder);
+  const LaserPlaned truth =
+      *ReadCalibrationFile(folder + ".truth.yaml").values.laser_plane;
+  const LaserPlaned nominal = ReadRecordedRun(folder, true).laser.plane;
+  EXPECT_LT(AngleBetween(estimate, truth), 0.35 * AngleBetween(nominal, truth));
 }
 
 // The range limit holds at the refined calibration, not the nominal one.
