@@ -163,7 +163,7 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
     const auto [begin, end] = slots[slot_of[a]];
     if (end - begin < 2) continue;
     const int b = uniform(begin, end);
-    const int offset = uniform(1, options.neighbour_frames + 1) *
+    const int offset = uniform(1, std::max(1, options.neighbour_frames) + 1) *
                        (uniform(0, 2) == 0 ? -1 : 1);
     const int slot = std::clamp(slot_of[a] + offset, 0, num_slots - 1);
     if (slot == slot_of[a]) continue;
