@@ -20,7 +20,7 @@ struct FloorHitSearchOptions {
   // A plane that puts more than this fraction of the candidates' floor
   // points more than violation_distance_m before it (stripes under the
   // floor) is impossible. At the true plane such points are noise: at most
-  // 7 of 105 k candidates on seeds 31-203, against 1.4-5 % for the
+  // 7 of 105 k candidates on seeds 73, 101 and 203, against 1.4-5 % for the
   // tilted planes that collect a hallway's wall points (seed 101 loop).
   double violation_distance_m = 0.006;
   double max_violation_fraction = 0.005;
