@@ -36,6 +36,7 @@ add_library(stripeslam_backend STATIC
   stripe_slam/linearized_point.cc
   stripe_slam/point_associations.cc
   stripe_slam/stripe_slam_options.cc
+  stripe_slam/step_alignment.cc
   stripe_slam/stripe_smoother.cc
 )
 target_link_libraries(stripeslam_backend PUBLIC stripeslam_frontend)

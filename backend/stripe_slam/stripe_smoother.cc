@@ -6,6 +6,7 @@
 #include "backend/solver/solver_choice.h"
 #include "backend/stripe_slam/floor_hits.h"
 #include "backend/stripe_slam/point_associations.h"
+#include "backend/stripe_slam/step_alignment.h"
 #include "backend/stripe_slam/stripe_residuals.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
@@ -563,8 +564,10 @@ class StripeSmoother {
     Progress progress("incremental", n);
     int end = 1;
     while (end < n) {
+      const int first_new = end;
       const int64_t end_ns = AnchorTime(keyframes_[end - 1]) + step_ns;
       while (end < n && AnchorTime(keyframes_[end]) <= end_ns) ++end;
+      AlignNewStretch(first_new, end, 2 * window_ns);
       RoundScope scope;
       scope.end = end;
       scope.calibrate = false;
@@ -591,6 +594,35 @@ class StripeSmoother {
     progress.Finish();
   }
 
+  // Moves keyframes [first_new, n) rigidly by the match of the wall points
+  // of [first_new, end) against those of the keyframes solved in the
+  // `past_ns` before them (step_alignment.h).
+  void AlignNewStretch(int first_new, int end, int64_t past_ns) {
+    std::vector<Eigen::Vector2d> points;
+    std::vector<bool> valid;
+    std::vector<double> heights;
+    ProjectAll(&points, &valid, &heights);
+    const int64_t since = AnchorTime(keyframes_[first_new - 1]) - past_ns;
+    WeightedPoints2D past, stretch;
+    for (size_t i = 0; i < observations_.size(); ++i) {
+      if (!valid[i] || !IsWallHeight(heights[i])) continue;
+      const int k = observations_[i].keyframe;
+      if (k >= first_new && k < end) {
+        stretch.push_back({points[i], 1.0});
+      } else if (k < first_new && AnchorTime(keyframes_[k]) >= since) {
+        past.push_back({points[i], 1.0});
+      }
+    }
+    const StepAlignment alignment = AlignStretchToPast(
+        past, stretch, PoseOf(variables_.poses[first_new - 1]));
+    if (!alignment.applied) return;
+    ++aligned_stretches_;
+    for (size_t k = first_new; k < keyframes_.size(); ++k) {
+      const SE2d moved = alignment.correction * PoseOf(variables_.poses[k]);
+      variables_.poses[k] = {moved.x, moved.y, moved.theta};
+    }
+  }
+
   void Optimize() {
     // The pass holds the calibration, so it needs one the floor has
     // anchored: from the nominal one (plane 3.9 degrees off on seed 31,
@@ -607,6 +639,7 @@ class StripeSmoother {
       // from its trajectory.
       loop_closures_.clear();
       IncrementalPass();
+      pass_odometry_ = variables_.odometry;
       if (options_.loop_closure) SubmapSlamFromCurrentPoses();
     }
     const int rounds = options_.em_iterations;
@@ -651,8 +684,11 @@ class StripeSmoother {
     }
 
     // Odometry between consecutive anchors (Gaussian: odometry is not where
-    // outliers come from).
-    for (int k = std::max(scope.first_free - 1, 0); k + 1 < end; ++k) {
+    // outliers come from). Between held keyframes too: those residuals
+    // constrain only the odometry block, and they are how a window of the
+    // incremental pass remembers the turns and drifts the past has shown
+    // (otherwise a straight window pulls the yaw gain back to its prior).
+    for (int k = 0; k + 1 < end; ++k) {
       const RelativeMotion& step = odometry_steps_[k];
       const Eigen::Matrix3d information =
           (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
@@ -1054,6 +1090,14 @@ class StripeSmoother {
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
     report["incremental_pass"] = incremental_pass_;
+    report["incremental_aligned_stretches"] = aligned_stretches_;
+    if (incremental_pass_) {
+      report["incremental_odometry"] = {
+          {"odometry_scale", pass_odometry_[0]},
+          {"heading_drift_rad_per_m", pass_odometry_[1]},
+          {"yaw_gain_correction", pass_odometry_[2]},
+          {"lateral_drift_m_per_m", pass_odometry_[3]}};
+    }
     report["scale_fixed_by"] = Refining() && last_floor_hits_ > 0
                                    ? "floor hits"
                                    : "motion model prior";
@@ -1079,7 +1123,10 @@ class StripeSmoother {
   std::vector<bool> floor_;         // floor hits (free space, metric anchor)
   bool floor_plane_found_ = false;  // the floor-hit search fitted a plane
   bool incremental_pass_ = false;   // IncrementalPass ran
+  int aligned_stretches_ = 0;       // stretches AlignNewStretch moved
   std::vector<LinearizedPoint> linearized_;  // per observation, one round
+  // The odometry block at the end of the incremental pass (reported).
+  std::array<double, kOdometrySize> pass_odometry_{1.0, 0.0, 0.0, 0.0};
   // The odometry block the joint rounds estimated (reported).
   std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
   int floor_search_candidates_ = 0, floor_search_inliers_ = 0;

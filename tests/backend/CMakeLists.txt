@@ -53,6 +53,6 @@ stripeslam_add_benchmark(NAME stripe_slam_benchmark
   LINK_LIBS stripeslam_backend stripeslam_simulation)
 stripeslam_add_test(NAME stripe_slam_test
   SRCS stripe_slam/stripe_residuals_test.cc stripe_slam/stripe_smoother_test.cc
-       stripe_slam/floor_hits_test.cc
+       stripe_slam/floor_hits_test.cc stripe_slam/step_alignment_test.cc
        ../support/sample_run.cc
   LINK_LIBS stripeslam_backend stripeslam_simulation)

@@ -9,6 +9,7 @@
 #include "tests/support/sanitizers.h"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdint>
@@ -184,6 +185,28 @@ TEST(StripeSmoother, RangeLimitHoldsAtTheRefinedCalibration) {
   }
   std::printf("%zu points in %zu scans\n", points, result.scans.size());
   EXPECT_GT(points, 40 * result.scans.size());
+}
+
+// The incremental pass solves a few seconds at a time against a held past,
+// and the odometry block (scale, drifts, yaw gain) is shared by all of it.
+// Seed 203's walk turns 13.9 % faster than commanded: the corner at 13 s
+// shows it, and the straight after it must not pull the yaw gain back to
+// its prior (the past's odometry residuals stay in every window; without
+// them the pass ended at -0.002 here, with them at 0.056).
+TEST(StripeSmoother, IncrementalPassRemembersTheTurnGainAfterTheTurn) {
+  if (kSanitized) GTEST_SKIP() << "an accuracy check: too slow under ASan";
+  const std::string folder =
+      SimulatedRun("smoother-turn-gain", "loop", 203, 360);
+  const double true_gain =
+      YAML::LoadFile(folder + ".truth.yaml")["simulation"]["turn_gain"]
+          .as<double>();
+  ASSERT_GT(true_gain, 1.1) << "pick a seed whose walk turns faster";
+  const SmoothingResult result = SmoothRecordedRun(folder, {});
+  ASSERT_TRUE(result.report["incremental_pass"].get<bool>());
+  const double estimated =
+      result.report["incremental_odometry"]["yaw_gain_correction"];
+  EXPECT_GT(estimated, 0.3 * (true_gain - 1));
+  EXPECT_LT(estimated, 1.5 * (true_gain - 1));
 }
 
 }  // namespace
