@@ -598,20 +598,23 @@ class StripeSmoother {
   // of [first_new, end) against those of the keyframes solved in the
   // `past_ns` before them (step_alignment.h).
   void AlignNewStretch(int first_new, int end, int64_t past_ns) {
-    std::vector<Eigen::Vector2d> points;
-    std::vector<bool> valid;
-    std::vector<double> heights;
-    ProjectAll(&points, &valid, &heights);
     const int64_t since = AnchorTime(keyframes_[first_new - 1]) - past_ns;
     WeightedPoints2D past, stretch;
-    for (size_t i = 0; i < observations_.size(); ++i) {
-      if (!valid[i] || !IsWallHeight(heights[i])) continue;
-      const int k = observations_[i].keyframe;
-      if (k >= first_new && k < end) {
-        stretch.push_back({points[i], 1.0});
-      } else if (k < first_new && AnchorTime(keyframes_[k]) >= since) {
-        past.push_back({points[i], 1.0});
+    for (const StripeObservation& obs : observations_) {
+      const int k = obs.keyframe;
+      const bool in_stretch = k >= first_new && k < end;
+      if (!in_stretch &&
+          (k >= first_new || AnchorTime(keyframes_[k]) < since)) {
+        continue;
       }
+      Eigen::Vector3d in_base;
+      if (!PointInBase(obs, &in_base) || !IsWallHeight(in_base.z())) continue;
+      const Eigen::Vector2d in_world =
+          BaseToWorld(obs,
+                      variables_.poses[k].data(),
+                      variables_.odometry.data(),
+                      Eigen::Vector2d(in_base.head<2>()));
+      (in_stretch ? stretch : past).push_back({in_world, 1.0});
     }
     const StepAlignment alignment = AlignStretchToPast(
         past, stretch, PoseOf(variables_.poses[first_new - 1]));
