@@ -456,8 +456,22 @@ class StripeSmoother {
            (obs.use_fixed_point || p->head<2>().norm() <= options_.max_range_m);
   }
 
-  // Points of every observation in world at the current variables; false
-  // where the ray misses the plane.
+  // An observation's point in world and its height above the floor at the
+  // current variables; false where the ray misses the plane.
+  bool Project(const StripeObservation& obs,
+               Eigen::Vector2d* in_world,
+               double* height) const {
+    Eigen::Vector3d in_base;
+    if (!PointInBase(obs, &in_base)) return false;
+    *in_world = BaseToWorld(obs,
+                            variables_.poses[obs.keyframe].data(),
+                            variables_.odometry.data(),
+                            Eigen::Vector2d(in_base.head<2>()));
+    *height = in_base.z();
+    return true;
+  }
+
+  // Project for every observation.
   void ProjectAll(std::vector<Eigen::Vector2d>* points,
                   std::vector<bool>* valid,
                   std::vector<double>* heights) const {
@@ -465,15 +479,7 @@ class StripeSmoother {
     valid->assign(observations_.size(), false);
     heights->assign(observations_.size(), 0.0);
     for (size_t i = 0; i < observations_.size(); ++i) {
-      const StripeObservation& obs = observations_[i];
-      Eigen::Vector3d in_base;
-      if (!PointInBase(obs, &in_base)) continue;
-      (*points)[i] = BaseToWorld(obs,
-                                 variables_.poses[obs.keyframe].data(),
-                                 variables_.odometry.data(),
-                                 Eigen::Vector2d(in_base.head<2>()));
-      (*valid)[i] = true;
-      (*heights)[i] = in_base.z();
+      (*valid)[i] = Project(observations_[i], &(*points)[i], &(*heights)[i]);
     }
   }
 
@@ -583,12 +589,8 @@ class StripeSmoother {
               options_.association_radius_start_m, &floor, scope);
       SolveRound(associations, floor, scope);
       // Later keyframes follow the last solved one rigidly.
-      const SE2d correction =
-          PoseOf(variables_.poses[end - 1]) * before.inverse();
-      for (int k = end; k < n; ++k) {
-        const SE2d moved = correction * PoseOf(variables_.poses[k]);
-        variables_.poses[k] = {moved.x, moved.y, moved.theta};
-      }
+      MoveKeyframesFrom(end,
+                        PoseOf(variables_.poses[end - 1]) * before.inverse());
       progress.Update(end);
     }
     progress.Finish();
@@ -607,21 +609,22 @@ class StripeSmoother {
           (k >= first_new || AnchorTime(keyframes_[k]) < since)) {
         continue;
       }
-      Eigen::Vector3d in_base;
-      if (!PointInBase(obs, &in_base) || !IsWallHeight(in_base.z())) continue;
-      const Eigen::Vector2d in_world =
-          BaseToWorld(obs,
-                      variables_.poses[k].data(),
-                      variables_.odometry.data(),
-                      Eigen::Vector2d(in_base.head<2>()));
+      Eigen::Vector2d in_world;
+      double height;
+      if (!Project(obs, &in_world, &height) || !IsWallHeight(height)) continue;
       (in_stretch ? stretch : past).push_back({in_world, 1.0});
     }
     const StepAlignment alignment = AlignStretchToPast(
         past, stretch, PoseOf(variables_.poses[first_new - 1]));
     if (!alignment.applied) return;
     ++aligned_stretches_;
-    for (size_t k = first_new; k < keyframes_.size(); ++k) {
-      const SE2d moved = alignment.correction * PoseOf(variables_.poses[k]);
+    MoveKeyframesFrom(first_new, alignment.correction);
+  }
+
+  // Keyframes [first, n) as correction * pose.
+  void MoveKeyframesFrom(int first, const SE2d& correction) {
+    for (size_t k = first; k < keyframes_.size(); ++k) {
+      const SE2d moved = correction * PoseOf(variables_.poses[k]);
       variables_.poses[k] = {moved.x, moved.y, moved.theta};
     }
   }
@@ -1003,6 +1006,15 @@ class StripeSmoother {
            CorrectedAnchorFromFrame(anchor_from_frame_[f], odometry);
   }
 
+  // The odometry block as report.json shows it.
+  static nlohmann::json OdometryReport(
+      const std::array<double, kOdometrySize>& odometry) {
+    return {{"odometry_scale", odometry[0]},
+            {"heading_drift_rad_per_m", odometry[1]},
+            {"yaw_gain_correction", odometry[2]},
+            {"lateral_drift_m_per_m", odometry[3]}};
+  }
+
   SmoothingResult MakeResult() const {
     SmoothingResult result;
     result.input = run_.path;
@@ -1081,25 +1093,18 @@ class StripeSmoother {
         {"mode", Refining() ? "refine" : "fixed"},
         {"range_model", options_.range_model},
         {"constrained_by_data", constrained},
-        {"odometry_scale", joint_odometry_[0]},
-        {"heading_drift_rad_per_m", joint_odometry_[1]},
-        {"yaw_gain_correction", joint_odometry_[2]},
-        {"lateral_drift_m_per_m", joint_odometry_[3]},
         {"trajectory_from",
          options_.joint_trajectory || options_.em_iterations == 0
              ? (options_.em_iterations == 0 ? "submap SLAM" : "joint rounds")
              : "submap SLAM at the refined calibration"}};
+    report["calibration"].update(OdometryReport(joint_odometry_));
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
     report["incremental_pass"] = incremental_pass_;
     report["incremental_aligned_stretches"] = aligned_stretches_;
     if (incremental_pass_) {
-      report["incremental_odometry"] = {
-          {"odometry_scale", pass_odometry_[0]},
-          {"heading_drift_rad_per_m", pass_odometry_[1]},
-          {"yaw_gain_correction", pass_odometry_[2]},
-          {"lateral_drift_m_per_m", pass_odometry_[3]}};
+      report["incremental_odometry"] = OdometryReport(pass_odometry_);
     }
     report["scale_fixed_by"] = Refining() && last_floor_hits_ > 0
                                    ? "floor hits"
