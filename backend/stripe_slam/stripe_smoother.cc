@@ -689,38 +689,9 @@ class StripeSmoother {
       }
     }
 
-    // Odometry between consecutive anchors (Gaussian: odometry is not where
-    // outliers come from). Between held keyframes too: those residuals
-    // constrain only the odometry block, and they are how a window of the
-    // incremental pass remembers the turns and drifts the past has shown
-    // (otherwise a straight window pulls the yaw gain back to its prior).
-    for (int k = 0; k + 1 < end; ++k) {
-      const RelativeMotion& step = odometry_steps_[k];
-      const Eigen::Matrix3d information =
-          (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
-      problem.AddResidualBlock(
-          OdometryResidual::Create(step.mean,
-                                   step.mean.translation().norm(),
-                                   UpperSqrtInformation(information)),
-          nullptr,
-          variables_.poses[k].data(),
-          variables_.poses[k + 1].data(),
-          odometry);
-    }
-    // Loop closures: robust.
+    AddOdometryResiduals(end, &problem);
     ceres::CauchyLoss loop_loss(1.0);
-    for (const PoseGraphEdge& closure : loop_closures_) {
-      if (std::max(closure.from, closure.to) >= end ||
-          std::max(closure.from, closure.to) < scope.first_free) {
-        continue;
-      }
-      problem.AddResidualBlock(
-          RelativePoseResidual::Create(
-              closure.measurement, UpperSqrtInformation(closure.information)),
-          &loop_loss,
-          variables_.poses[closure.from].data(),
-          variables_.poses[closure.to].data());
-    }
+    AddLoopClosureResiduals(scope.first_free, end, &loop_loss, &problem);
     // Point-to-line associations and floor hits: robust.
     ceres::CauchyLoss point_loss(options_.robust_scale);
     AddMeasurementResiduals(
@@ -750,6 +721,47 @@ class StripeSmoother {
     termination_ = ceres::TerminationTypeToString(summary.termination_type);
   }
 
+  // Odometry between consecutive anchors [0, end) (Gaussian: odometry is
+  // not where outliers come from). Between held keyframes too: those
+  // residuals constrain only the odometry block, and they are how a window
+  // of the incremental pass remembers the turns and drifts the past has
+  // shown (otherwise a straight window pulls the yaw gain back to its
+  // prior).
+  void AddOdometryResiduals(int end, ceres::Problem* problem) {
+    for (int k = 0; k + 1 < end; ++k) {
+      const RelativeMotion& step = odometry_steps_[k];
+      const Eigen::Matrix3d information =
+          (step.covariance + 1e-8 * Eigen::Matrix3d::Identity()).inverse();
+      problem->AddResidualBlock(
+          OdometryResidual::Create(step.mean,
+                                   step.mean.translation().norm(),
+                                   UpperSqrtInformation(information)),
+          nullptr,
+          variables_.poses[k].data(),
+          variables_.poses[k + 1].data(),
+          variables_.odometry.data());
+    }
+  }
+
+  // Loop closures with an end in [first_free, end) and none beyond.
+  void AddLoopClosureResiduals(int first_free,
+                               int end,
+                               ceres::LossFunction* loss,
+                               ceres::Problem* problem) {
+    for (const PoseGraphEdge& closure : loop_closures_) {
+      if (std::max(closure.from, closure.to) >= end ||
+          std::max(closure.from, closure.to) < first_free) {
+        continue;
+      }
+      problem->AddResidualBlock(
+          RelativePoseResidual::Create(
+              closure.measurement, UpperSqrtInformation(closure.information)),
+          loss,
+          variables_.poses[closure.from].data(),
+          variables_.poses[closure.to].data());
+    }
+  }
+
   // Keeps every calibration and odometry parameter within three prior
   // sigmas: without a metric anchor (no floor hits) shrinking the plane
   // offset and the odometry scale together would shrink every point
@@ -767,11 +779,16 @@ class StripeSmoother {
   // The point-to-line residuals of `associations` and a floor-hit residual
   // for every observation marked in `floor` (may be empty), with `loss`
   // (null: plain squares). Shared by the solve and the covariance problem.
+  // `frame_counts_once`: the covariance's weighting. A frame's wall pairs
+  // together count as one pair and its floor hits as one hit: they share
+  // the frame's joint and ground0 readings and its gait wobble, errors the
+  // per-point sigmas treat as independent.
   void AddMeasurementResiduals(
       const std::vector<PointAssociation>& associations,
       const std::vector<bool>& floor,
       ceres::LossFunction* loss,
-      ceres::Problem* problem) {
+      ceres::Problem* problem,
+      bool frame_counts_once = false) {
     double* laser = variables_.laser.data();
     double* mount = variables_.mount.data();
     double* ground = variables_.ground.data();
@@ -790,16 +807,33 @@ class StripeSmoother {
       }
       return p.valid ? &p : nullptr;
     };
+    // sigma * sqrt(n) for the n measurements of one frame.
+    std::vector<int> pairs_in_frame(frames_.size(), 0);
+    std::vector<int> floor_hits_in_frame(frames_.size(), 0);
+    if (frame_counts_once) {
+      for (const PointAssociation& a : associations) {
+        ++pairs_in_frame[observations_[a.a].frame];
+      }
+      for (size_t i = 0; i < floor.size(); ++i) {
+        if (floor[i]) ++floor_hits_in_frame[observations_[i].frame];
+      }
+    }
+    const auto inflation = [&](const std::vector<int>& in_frame, int i) {
+      return frame_counts_once ? std::sqrt(static_cast<double>(
+                                     in_frame[observations_[i].frame]))
+                               : 1.0;
+    };
     for (const PointAssociation& a : associations) {
       const LinearizedPoint* la = linearized(a.a);
       const LinearizedPoint* lb = linearized(a.b);
       if (la == nullptr || lb == nullptr) continue;
+      const double pair_sigma = a.sigma_m * inflation(pairs_in_frame, a.a);
       const int keyframe_a = observations_[a.a].keyframe;
       const int keyframe_b = observations_[a.b].keyframe;
       double* pose_a = variables_.poses[keyframe_a].data();
       if (keyframe_a == keyframe_b) {
         problem->AddResidualBlock(SameKeyframePointToLineResidual::Create(
-                                      la, lb, a.normal, a.sigma_m),
+                                      la, lb, a.normal, pair_sigma),
                                   loss,
                                   pose_a,
                                   laser,
@@ -808,7 +842,7 @@ class StripeSmoother {
                                   odometry);
       } else {
         problem->AddResidualBlock(
-            PointToLineResidual::Create(la, lb, a.normal, a.sigma_m),
+            PointToLineResidual::Create(la, lb, a.normal, pair_sigma),
             loss,
             pose_a,
             variables_.poses[keyframe_b].data(),
@@ -822,12 +856,10 @@ class StripeSmoother {
       if (!floor[i]) continue;
       const LinearizedPoint* p = linearized(static_cast<int>(i));
       if (p == nullptr) continue;
+      const double sigma = options_.floor_sigma_m *
+                           inflation(floor_hits_in_frame, static_cast<int>(i));
       problem->AddResidualBlock(
-          FloorHitResidual::Create(p, options_.floor_sigma_m),
-          loss,
-          laser,
-          mount,
-          ground);
+          FloorHitResidual::Create(p, sigma), loss, laser, mount, ground);
     }
   }
 
@@ -899,19 +931,30 @@ class StripeSmoother {
     const std::vector<PointAssociation> associations =
         AssociateAtCurrentEstimate(options_.association_radius_end_m, &floor);
 
-    ceres::Problem problem;
+    ceres::Problem::Options problem_options;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
     double* laser = variables_.laser.data();
     double* mount = variables_.mount.data();
     double* ground = variables_.ground.data();
-    // Calibration-only Hessian: poses held at the optimum. This slightly
-    // understates the uncertainty but keeps the covariance small and fast.
-    for (auto& pose : variables_.poses) {
-      problem.AddParameterBlock(pose.data(), 3);
-      problem.SetParameterBlockConstant(pose.data());
-    }
+    // The whole problem of the last round, poses and odometry block free
+    // (the first pose holds the gauge): the run's scale is shared by the
+    // plane offset, the body height, the mount's nod and the odometry
+    // scale, and a camera yaw on the head looks like the walk's sideways
+    // slip. With poses and odometry held, and every point counted as
+    // independent, the reported sigmas were 4-25 times smaller than the
+    // errors (median over 48 simulated runs, docs/results.md).
     problem.AddParameterBlock(variables_.odometry.data(), kOdometrySize);
-    problem.SetParameterBlockConstant(variables_.odometry.data());
-    AddMeasurementResiduals(associations, floor, nullptr, &problem);
+    for (auto& pose : variables_.poses)
+      problem.AddParameterBlock(pose.data(), 3);
+    problem.SetParameterBlockConstant(variables_.poses[0].data());
+    const int end = static_cast<int>(variables_.poses.size());
+    AddOdometryResiduals(end, &problem);
+    ceres::CauchyLoss loop_loss(1.0);
+    AddLoopClosureResiduals(1, end, &loop_loss, &problem);
+    ceres::CauchyLoss point_loss(options_.robust_scale);
+    AddMeasurementResiduals(
+        associations, floor, &point_loss, &problem, /*frame_counts_once=*/true);
     AddPriors(&problem);
     ceres::Covariance::Options covariance_options;
     // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's

@@ -165,6 +165,39 @@ TEST(StripeSmoother, FloorHitsFoundWhenTheLaserMeetsTheFloorFarAway) {
   EXPECT_LT(AngleBetween(estimate, truth), 0.35 * AngleBetween(nominal, truth));
 }
 
+// The covariance in calibration.yaml marginalizes the poses and the
+// odometry block. Walls seen from several distances fix only the ratio of
+// the plane offset d to the odometry scale, and the floor only the ratio
+// of d to the camera's height: the run's scale as a whole is held by the
+// priors on the odometry scale (1 %) and the body height (1 cm of ~0.3 m),
+// so d cannot be known better than d / sqrt(1 / 0.01^2 + (0.3 / 0.01)^2),
+// 0.96 % of d. With poses and odometry held and every point independent
+// it was reported smaller than that: 0.12 mm here (0.79 mm now), 0.06-0.10
+// mm on 600-frame runs.
+TEST(StripeSmoother, PlaneOffsetSigmaIncludesTheRunsScale) {
+  if (kSanitized)
+    GTEST_SKIP() << "joint rounds on 200 frames: too slow under ASan";
+  const std::string folder = SimulatedRun("smoother-sigma", "loop", 31, 200);
+  const StripeSmoothingOptions smoothing;
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  ASSERT_TRUE(result.calibration_yaml.has_value());
+  const std::string path = folder + "/../estimate.yaml";
+  std::ofstream(path) << *result.calibration_yaml;
+  const CalibrationFile calibration = ReadCalibrationFile(path);
+  ASSERT_TRUE(calibration.values.laser_plane_std.has_value());
+  const double d = calibration.values.laser_plane->d;
+  std::printf("plane offset sigma %.3f mm\n",
+              1e3 * (*calibration.values.laser_plane_std)(2));
+  const double scale_sigma =
+      1 / std::sqrt(std::pow(smoothing.prior_odometry_scale, -2) +
+                    std::pow(0.3 / smoothing.prior_ground_height_m, 2));
+  EXPECT_GT((*calibration.values.laser_plane_std)(2),
+            0.8 * std::abs(d) * scale_sigma);
+  // ... and it is still the data's: well inside the prior.
+  EXPECT_LT((*calibration.values.laser_plane_std)(2),
+            0.5 * smoothing.prior_plane_offset_m);
+}
+
 // The range limit holds at the refined calibration, not the nominal one.
 // Seed 101's true plane is shallower than the nominal (normal z 0.029 vs
 // 0.070): at the nominal plane its room points lie half as far again as
