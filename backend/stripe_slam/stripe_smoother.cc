@@ -945,8 +945,9 @@ class StripeSmoother {
     // independent, the reported sigmas were 4-25 times smaller than the
     // errors (median over 48 simulated runs, docs/results.md).
     problem.AddParameterBlock(variables_.odometry.data(), kOdometrySize);
-    for (auto& pose : variables_.poses)
+    for (auto& pose : variables_.poses) {
       problem.AddParameterBlock(pose.data(), 3);
+    }
     problem.SetParameterBlockConstant(variables_.poses[0].data());
     const int end = static_cast<int>(variables_.poses.size());
     AddOdometryResiduals(end, &problem);

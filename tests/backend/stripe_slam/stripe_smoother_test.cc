@@ -175,8 +175,7 @@ TEST(StripeSmoother, FloorHitsFoundWhenTheLaserMeetsTheFloorFarAway) {
 // it was reported smaller than that: 0.12 mm here (0.79 mm now), 0.06-0.10
 // mm on 600-frame runs.
 TEST(StripeSmoother, PlaneOffsetSigmaIncludesTheRunsScale) {
-  if (kSanitized)
-    GTEST_SKIP() << "joint rounds on 200 frames: too slow under ASan";
+  if (kSanitized) GTEST_SKIP() << "200 frames: too slow under ASan";
   const std::string folder = SimulatedRun("smoother-sigma", "loop", 31, 200);
   const StripeSmoothingOptions smoothing;
   const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
