@@ -667,39 +667,62 @@ class StripeSmoother {
     progress.Finish();
   }
 
-  void SolveRound(const std::vector<PointAssociation>& associations,
+  // A round's problem and the robust losses it uses (declared first, so
+  // they outlive the problem, which does not own them).
+  struct RoundProblem {
+    ceres::CauchyLoss loop_loss{1.0};
+    ceres::CauchyLoss point_loss;
+    ceres::Problem problem;
+    explicit RoundProblem(double robust_scale)
+        : point_loss(robust_scale), problem(NotOwningLosses()) {}
+    static ceres::Problem::Options NotOwningLosses() {
+      ceres::Problem::Options options;
+      options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      return options;
+    }
+  };
+
+  // One round's problem over the keyframes of `scope`: odometry, loop
+  // closures (robust), point-to-line pairs and floor hits (robust), priors.
+  // Shared by SolveRound and the covariance, which must see the same
+  // problem; `frame_counts_once` as in AddMeasurementResiduals.
+  void BuildRound(const std::vector<PointAssociation>& associations,
                   const std::vector<bool>& floor,
-                  const RoundScope& scope = RoundScope()) {
-    ceres::Problem::Options problem_options;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    double* laser = variables_.laser.data();
-    double* mount = variables_.mount.data();
-    double* ground = variables_.ground.data();
-    double* odometry = variables_.odometry.data();
-    problem.AddParameterBlock(laser, 3);
-    problem.AddParameterBlock(mount, 6);
-    problem.AddParameterBlock(ground, 3);
-    problem.AddParameterBlock(odometry, kOdometrySize);
+                  const RoundScope& scope,
+                  bool frame_counts_once,
+                  RoundProblem* round) {
+    ceres::Problem* problem = &round->problem;
+    problem->AddParameterBlock(variables_.laser.data(), 3);
+    problem->AddParameterBlock(variables_.mount.data(), 6);
+    problem->AddParameterBlock(variables_.ground.data(), 3);
+    problem->AddParameterBlock(variables_.odometry.data(), kOdometrySize);
     const int end = std::min<int>(scope.end, variables_.poses.size());
     for (int k = 0; k < end; ++k) {
-      problem.AddParameterBlock(variables_.poses[k].data(), 3);
+      problem->AddParameterBlock(variables_.poses[k].data(), 3);
       if (k < scope.first_free) {
-        problem.SetParameterBlockConstant(variables_.poses[k].data());
+        problem->SetParameterBlockConstant(variables_.poses[k].data());
       }
     }
-
-    AddOdometryResiduals(end, &problem);
-    ceres::CauchyLoss loop_loss(1.0);
-    AddLoopClosureResiduals(scope.first_free, end, &loop_loss, &problem);
-    // Point-to-line associations and floor hits: robust.
-    ceres::CauchyLoss point_loss(options_.robust_scale);
+    AddOdometryResiduals(end, problem);
+    AddLoopClosureResiduals(scope.first_free, end, &round->loop_loss, problem);
     AddMeasurementResiduals(
         associations,
         Refining() && scope.calibrate ? floor : std::vector<bool>(),
-        &point_loss,
-        &problem);
-    AddPriors(&problem);
+        &round->point_loss,
+        problem,
+        frame_counts_once);
+    AddPriors(problem);
+  }
+
+  void SolveRound(const std::vector<PointAssociation>& associations,
+                  const std::vector<bool>& floor,
+                  const RoundScope& scope = RoundScope()) {
+    RoundProblem round(options_.robust_scale);
+    BuildRound(associations, floor, scope, /*frame_counts_once=*/false, &round);
+    ceres::Problem& problem = round.problem;
+    double* laser = variables_.laser.data();
+    double* mount = variables_.mount.data();
+    double* ground = variables_.ground.data();
     BoundToPriors(&problem);
     if (!Refining() || !scope.calibrate) {
       problem.SetParameterBlockConstant(laser);
@@ -808,9 +831,10 @@ class StripeSmoother {
       return p.valid ? &p : nullptr;
     };
     // sigma * sqrt(n) for the n measurements of one frame.
-    std::vector<int> pairs_in_frame(frames_.size(), 0);
-    std::vector<int> floor_hits_in_frame(frames_.size(), 0);
+    std::vector<int> pairs_in_frame, floor_hits_in_frame;
     if (frame_counts_once) {
+      pairs_in_frame.assign(frames_.size(), 0);
+      floor_hits_in_frame.assign(frames_.size(), 0);
       for (const PointAssociation& a : associations) {
         ++pairs_in_frame[observations_[a.a].frame];
       }
@@ -926,17 +950,10 @@ class StripeSmoother {
   // when its posterior sigma is well below its prior sigma.
   void ComputeCovariance() {
     if (!Refining()) return;
-    // Rebuild the last round's problem for its Hessian.
     std::vector<bool> floor;
     const std::vector<PointAssociation> associations =
         AssociateAtCurrentEstimate(options_.association_radius_end_m, &floor);
 
-    ceres::Problem::Options problem_options;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    double* laser = variables_.laser.data();
-    double* mount = variables_.mount.data();
-    double* ground = variables_.ground.data();
     // The whole problem of the last round, poses and odometry block free
     // (the first pose holds the gauge): the run's scale is shared by the
     // plane offset, the body height, the mount's nod and the odometry
@@ -944,19 +961,13 @@ class StripeSmoother {
     // slip. With poses and odometry held, and every point counted as
     // independent, the reported sigmas were 4-25 times smaller than the
     // errors (median over 48 simulated runs, docs/results.md).
-    problem.AddParameterBlock(variables_.odometry.data(), kOdometrySize);
-    for (auto& pose : variables_.poses) {
-      problem.AddParameterBlock(pose.data(), 3);
-    }
-    problem.SetParameterBlockConstant(variables_.poses[0].data());
-    const int end = static_cast<int>(variables_.poses.size());
-    AddOdometryResiduals(end, &problem);
-    ceres::CauchyLoss loop_loss(1.0);
-    AddLoopClosureResiduals(1, end, &loop_loss, &problem);
-    ceres::CauchyLoss point_loss(options_.robust_scale);
-    AddMeasurementResiduals(
-        associations, floor, &point_loss, &problem, /*frame_counts_once=*/true);
-    AddPriors(&problem);
+    RoundProblem round(options_.robust_scale);
+    BuildRound(
+        associations, floor, RoundScope(), /*frame_counts_once=*/true, &round);
+    ceres::Problem& problem = round.problem;
+    double* laser = variables_.laser.data();
+    double* mount = variables_.mount.data();
+    double* ground = variables_.ground.data();
     ceres::Covariance::Options covariance_options;
     // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's
     // BDCSVD with other alignment settings than ours, which ASan reports as

@@ -37,12 +37,16 @@ std::string SimulatedRun(const std::string& name,
   return folder;
 }
 
-// The laser plane of a result's calibration.yaml (written beside the run).
-LaserPlaned EstimatedPlane(const SmoothingResult& result,
-                           const std::string& folder) {
+// A result's calibration.yaml (written beside the run) and its laser plane.
+CalibrationFile EstimatedCalibration(const SmoothingResult& result,
+                                     const std::string& folder) {
   const std::string path = folder + "/../estimate.yaml";
   std::ofstream(path) << *result.calibration_yaml;
-  return *ReadCalibrationFile(path).values.laser_plane;
+  return ReadCalibrationFile(path);
+}
+LaserPlaned EstimatedPlane(const SmoothingResult& result,
+                           const std::string& folder) {
+  return *EstimatedCalibration(result, folder).values.laser_plane;
 }
 
 double AngleBetween(const LaserPlaned& a, const LaserPlaned& b) {
@@ -180,9 +184,7 @@ TEST(StripeSmoother, PlaneOffsetSigmaIncludesTheRunsScale) {
   const StripeSmoothingOptions smoothing;
   const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
   ASSERT_TRUE(result.calibration_yaml.has_value());
-  const std::string path = folder + "/../estimate.yaml";
-  std::ofstream(path) << *result.calibration_yaml;
-  const CalibrationFile calibration = ReadCalibrationFile(path);
+  const CalibrationFile calibration = EstimatedCalibration(result, folder);
   ASSERT_TRUE(calibration.values.laser_plane_std.has_value());
   const double d = calibration.values.laser_plane->d;
   std::printf("plane offset sigma %.3f mm\n",
