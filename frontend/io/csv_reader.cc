@@ -2,6 +2,7 @@
 
 #include "frontend/io/input_error.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -101,7 +102,10 @@ CsvFile ReadCsvFile(const std::string& path) {
 
 void ExpectHeader(const CsvFile& csv,
                   const std::vector<std::string>& expected) {
-  if (csv.header != expected) {
+  // The contract lets writers append optional columns; the ones named here
+  // must come first, with their units.
+  if (csv.header.size() < expected.size() ||
+      !std::equal(expected.begin(), expected.end(), csv.header.begin())) {
     throw InputError(csv.path,
                      1,
                      "wrong header '#" + Joined(csv.header) + "', expected '#" +

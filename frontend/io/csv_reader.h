@@ -24,7 +24,8 @@ struct CsvFile {
 // or when a row's field count differs from the header's.
 CsvFile ReadCsvFile(const std::string& path);
 
-// Throws InputError unless the header is exactly `expected`.
+// Throws InputError unless the header starts with `expected` (names and
+// units); later columns are optional extensions and are left to the caller.
 void ExpectHeader(const CsvFile& csv, const std::vector<std::string>& expected);
 
 // Typed field parsers; throw InputError naming the file, line and column.

@@ -132,6 +132,7 @@ TimeSeries ReadJoints(const std::string& path, const KinematicChain& chain) {
   // Columns may come in any order; map each to its chain index.
   std::vector<int> chain_index(csv.header.size(), -1);
   std::vector<bool> seen(chain.num_joints(), false);
+  std::string unknown;  // columns that name no joint of the chain
   for (size_t c = 1; c < csv.header.size(); ++c) {
     std::string name = csv.header[c];
     const std::string suffix = kJointsUnitSuffix;
@@ -141,10 +142,9 @@ TimeSeries ReadJoints(const std::string& path, const KinematicChain& chain) {
     }
     const int index = chain.JointIndex(name);
     if (index < 0) {
-      throw InputError(path,
-                       1,
-                       "column '" + csv.header[c] +
-                           "' is not a joint of the chain in run.yaml");
+      // An optional extra column (another joint the robot logs): ignored.
+      unknown += (unknown.empty() ? "'" : ", '") + csv.header[c] + "'";
+      continue;
     }
     if (seen[index]) {
       throw InputError(path, 1, "joint '" + name + "' appears twice");
@@ -154,8 +154,13 @@ TimeSeries ReadJoints(const std::string& path, const KinematicChain& chain) {
   }
   for (int j = 0; j < chain.num_joints(); ++j) {
     if (!seen[j]) {
-      throw InputError(
-          path, 1, "no column for joint '" + chain.joint_names()[j] + "'");
+      throw InputError(path,
+                       1,
+                       "no column for joint '" + chain.joint_names()[j] +
+                           "' of the chain in run.yaml" +
+                           (unknown.empty() ? std::string()
+                                            : " (columns not in the chain: " +
+                                                  unknown + "; misspelt?)"));
     }
   }
   TimeSeries series;
@@ -170,6 +175,7 @@ TimeSeries ReadJoints(const std::string& path, const KinematicChain& chain) {
     }
     series.timestamps_ns.push_back(t);
     for (size_t c = 1; c < csv.header.size(); ++c) {
+      if (chain_index[c] < 0) continue;
       series.values(static_cast<Eigen::Index>(r), chain_index[c]) =
           ParseDoubleField(csv, row, static_cast<int>(c));
     }

@@ -31,6 +31,24 @@ TEST(ParseFiniteDouble, RejectsJunkNanAndInf) {
   EXPECT_FALSE(ParseInt64("12.5", &i));
 }
 
+TEST(ExpectHeader, AllowsAppendedColumnsButNotMissingOrRenamedOnes) {
+  const std::vector<std::string> expected = {"timestamp [ns]", "v [m/s]"};
+  const auto header_of = [](const std::string& name, const std::string& h) {
+    return ReadCsvFile(WriteText(name, "#" + h + "\n1,2,3\n"));
+  };
+  EXPECT_NO_THROW(
+      ExpectHeader(header_of("a.csv", "timestamp [ns],v [m/s],x"), expected));
+  EXPECT_THROW(
+      ExpectHeader(header_of("b.csv", "timestamp [ns],v [mm/s],x"), expected),
+      InputError);
+  EXPECT_THROW(
+      ExpectHeader(header_of("c.csv", "v [m/s],timestamp [ns],x"), expected),
+      InputError);
+  const CsvFile short_header =
+      ReadCsvFile(WriteText("d.csv", "#timestamp [ns]\n1\n"));
+  EXPECT_THROW(ExpectHeader(short_header, expected), InputError);
+}
+
 TEST(ReadCsvFile, SkipsBlankAndCommentLines) {
   const CsvFile csv = ReadCsvFile(
       WriteText("a.csv", "# timestamp [ns], v [m/s]\n\n1,2\n# note\n3,4\n"));

@@ -150,8 +150,41 @@ TEST_F(RecordedRunTest, TimestampsNotIncreasing) {
 }
 
 TEST_F(RecordedRunTest, JointColumnNotInChain) {
+  // A misspelt joint: the joint is missing and the stray column is named.
   Edit(run_ + "/joints0/data.csv", "head_nod", "tail_wag");
-  ExpectReadError(run_, "joints0/data.csv", 1, "not a joint of the chain");
+  ExpectReadError(
+      run_, "joints0/data.csv", 1, "no column for joint 'head_nod'");
+  ExpectReadError(run_, "joints0/data.csv", 1, "'tail_wag'");
+}
+
+// Appends `column` to a CSV's header and `value` to each of its rows.
+void AppendColumn(const std::string& path,
+                  const std::string& column,
+                  const std::string& value) {
+  std::stringstream in(ReadText(path)), out;
+  std::string line;
+  while (std::getline(in, line)) {
+    out << line << "," << (line[0] == '#' ? column : value) << "\n";
+  }
+  WriteText(path, out.str());
+}
+
+TEST_F(RecordedRunTest, ExtraColumnsAreOptionalExtensions) {
+  // The contract allows optional columns: a joint the chain does not use and
+  // a column after a series' own are read past, not rejected.
+  AppendColumn(run_ + "/joints0/data.csv", "tail_wag", "0.7");
+  AppendColumn(run_ + "/cmd0/data.csv", "battery [V]", "7.4");
+  AppendColumn(run_ + "/ground0/data.csv", "z_accel [m/s^2]", "9.81");
+  const RecordedRun expected = testing::MakeSampleRun();
+  const RecordedRun run = ReadRecordedRun(run_);
+  ASSERT_EQ(run.joints.values.cols(), 3);
+  EXPECT_NEAR((run.joints.values - expected.joints.values).norm(), 0, 1e-9);
+  ASSERT_TRUE(run.commands.has_value());
+  ASSERT_EQ(run.commands->values.cols(), expected.commands->values.cols());
+  EXPECT_NEAR(
+      (run.commands->values - expected.commands->values).norm(), 0, 1e-9);
+  ASSERT_TRUE(run.ground.has_value());
+  EXPECT_NEAR((run.ground->values - expected.ground->values).norm(), 0, 1e-9);
 }
 
 TEST_F(RecordedRunTest, ChainWithoutCamera) {
