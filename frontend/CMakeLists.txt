@@ -11,6 +11,7 @@ add_library(stripeslam_frontend STATIC
   io/pose_graph_file.cc
   io/recorded_run.cc
   io/time_series.cc
+  io/unit_checks.cc
   io/time_series_smoothing.cc
   odometry/motion_model.cc
   odometry/odometry_motion_model.cc

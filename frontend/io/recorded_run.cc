@@ -1,8 +1,10 @@
 #include "frontend/io/recorded_run.h"
 
+#include "frontend/geometry/angle.h"
 #include "frontend/io/atomic_file.h"
 #include "frontend/io/csv_reader.h"
 #include "frontend/io/input_error.h"
+#include "frontend/io/unit_checks.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
@@ -92,9 +94,11 @@ Eigen::Vector3d AsVector3(const YAML::Node& node,
 }
 
 // Reads a CSV whose first column is the timestamp and the rest numbers, into
-// a TimeSeries; checks the header and strictly increasing timestamps.
+// a TimeSeries; checks the header, strictly increasing timestamps and the
+// value columns' `limits` (one per column, or none).
 TimeSeries ReadSeries(const std::string& path,
-                      const std::vector<std::string>& header) {
+                      const std::vector<std::string>& header,
+                      const std::vector<ValueLimit>& limits = {}) {
   const CsvFile csv = ReadCsvFile(path);
   ExpectHeader(csv, header);
   TimeSeries series;
@@ -113,9 +117,12 @@ TimeSeries ReadSeries(const std::string& path,
     }
     series.timestamps_ns.push_back(t);
     for (size_t c = 1; c < header.size(); ++c) {
+      const double value = ParseDoubleField(csv, row, static_cast<int>(c));
+      if (c - 1 < limits.size()) {
+        CheckValueLimit(path, row.line, header[c], value, limits[c - 1]);
+      }
       series.values(static_cast<Eigen::Index>(r),
-                    static_cast<Eigen::Index>(c - 1)) =
-          ParseDoubleField(csv, row, static_cast<int>(c));
+                    static_cast<Eigen::Index>(c - 1)) = value;
     }
   }
   if (series.empty()) throw InputError(path, 0, "no data rows");
@@ -123,6 +130,17 @@ TimeSeries ReadSeries(const std::string& path,
 }
 
 const char* kJointsUnitSuffix = " [rad]";
+
+// Plausible magnitudes in the contract's units (unit_checks.h). A head
+// joint stays within two turns; a legged or wheeled robot's body within
+// metres and a quarter turn of level, its commands within 10 m/s and two
+// turns a second.
+const ValueLimit kJointLimit{4 * kPi, "degrees instead of radians?"};
+const ValueLimit kHeightLimit{5.0, "millimetres instead of metres?"};
+const ValueLimit kTiltLimit{kPi / 2, "degrees instead of radians?"};
+const ValueLimit kSpeedLimit{10.0, "mm/s instead of m/s?"};
+const ValueLimit kTurnRateLimit{4 * kPi, "degrees/s instead of rad/s?"};
+const ValueLimit kLengthLimit{2.0, "millimetres instead of metres?"};
 
 TimeSeries ReadJoints(const std::string& path, const KinematicChain& chain) {
   const CsvFile csv = ReadCsvFile(path);
@@ -176,8 +194,9 @@ TimeSeries ReadJoints(const std::string& path, const KinematicChain& chain) {
     series.timestamps_ns.push_back(t);
     for (size_t c = 1; c < csv.header.size(); ++c) {
       if (chain_index[c] < 0) continue;
-      series.values(static_cast<Eigen::Index>(r), chain_index[c]) =
-          ParseDoubleField(csv, row, static_cast<int>(c));
+      const double value = ParseDoubleField(csv, row, static_cast<int>(c));
+      CheckValueLimit(path, row.line, csv.header[c], value, kJointLimit);
+      series.values(static_cast<Eigen::Index>(r), chain_index[c]) = value;
     }
   }
   if (series.empty()) throw InputError(path, 0, "no data rows");
@@ -256,8 +275,13 @@ RunConfig ReadRunConfig(const std::string& path) try {
   if (root["robot"])
     config.robot = As<std::string>(root["robot"], path, "robot");
   if (const YAML::Node body = root["body"]) {
-    config.body.height =
-        AsFinite(Require(body, "height", path), path, "body.height");
+    const YAML::Node height = Require(body, "height", path);
+    config.body.height = AsFinite(height, path, "body.height");
+    CheckValueLimit(path,
+                    height.Mark().line + 1,
+                    "body.height",
+                    config.body.height,
+                    kHeightLimit);
     if (body["pitch"])
       config.body.pitch = AsFinite(body["pitch"], path, "body.pitch");
     if (body["roll"])
@@ -295,8 +319,16 @@ RunConfig ReadRunConfig(const std::string& path) try {
                        "a chain link needs 'joint:' or 'fixed:'");
     }
     if (const YAML::Node origin = item["origin"]) {
-      if (origin["xyz"])
+      if (origin["xyz"]) {
         link.origin_xyz = AsVector3(origin["xyz"], path, "origin.xyz");
+        for (int i = 0; i < 3; ++i) {
+          CheckValueLimit(path,
+                          origin["xyz"].Mark().line + 1,
+                          "origin.xyz of '" + link.name + "'",
+                          link.origin_xyz[i],
+                          kLengthLimit);
+        }
+      }
       if (origin["rpy"])
         link.origin_rpy = AsVector3(origin["rpy"], path, "origin.rpy");
     }
@@ -399,6 +431,11 @@ LaserSensor ReadLaserSensor(const std::string& path) try {
   }
   sensor.plane.normal = normal.normalized();
   sensor.plane.d = plane[3] / normal.norm();
+  CheckValueLimit(path,
+                  root["plane"].Mark().line + 1,
+                  "the plane's d",
+                  sensor.plane.d,
+                  kLengthLimit);
   if (root["color"])
     sensor.color = As<std::string>(root["color"], path, "color");
   return sensor;
@@ -439,20 +476,22 @@ RecordedRun ReadRecordedRun(const std::string& folder, bool read_groundtruth) {
   run.frames = ReadFrames((root / "cam0" / "data.csv").string());
   run.joints =
       ReadJoints((root / "joints0" / "data.csv").string(), run.config.chain);
-  const auto optional_series =
-      [&](const fs::path& file,
-          const std::vector<std::string>& header) -> std::optional<TimeSeries> {
+  const auto optional_series = [&](const fs::path& file,
+                                   const std::vector<std::string>& header,
+                                   const std::vector<ValueLimit>& limits = {})
+      -> std::optional<TimeSeries> {
     if (!fs::exists(file)) return std::nullopt;
-    return ReadSeries(file.string(), header);
+    return ReadSeries(file.string(), header, limits);
   };
   run.ground = optional_series(root / "ground0" / "data.csv",
                                {"timestamp [ns]",
                                 "body_height [m]",
                                 "body_pitch [rad]",
-                                "body_roll [rad]"});
-  run.commands =
-      optional_series(root / "cmd0" / "data.csv",
-                      {"timestamp [ns]", "v [m/s]", "omega [rad/s]"});
+                                "body_roll [rad]"},
+                               {kHeightLimit, kTiltLimit, kTiltLimit});
+  run.commands = optional_series(root / "cmd0" / "data.csv",
+                                 {"timestamp [ns]", "v [m/s]", "omega [rad/s]"},
+                                 {kSpeedLimit, kTurnRateLimit});
   const std::vector<std::string> pose_header = {
       "timestamp [ns]", "x [m]", "y [m]", "theta [rad]"};
   run.odometry = optional_series(root / "odom0" / "data.csv", pose_header);
@@ -463,6 +502,7 @@ RecordedRun ReadRecordedRun(const std::string& folder, bool read_groundtruth) {
                      "a run needs cmd0/data.csv (walk commands) or "
                      "odom0/data.csv (integrated odometry); neither exists");
   }
+  CheckRunTiming(run);
   if (read_groundtruth) {
     run.groundtruth =
         optional_series(root / "groundtruth" / "data.csv", pose_header);

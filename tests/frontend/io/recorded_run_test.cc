@@ -187,6 +187,79 @@ TEST_F(RecordedRunTest, ExtraColumnsAreOptionalExtensions) {
   EXPECT_NEAR((run.ground->values - expected.ground->values).norm(), 0, 1e-9);
 }
 
+// Values in the wrong unit are named with the file, the line and the
+// likely mistake, instead of being smoothed into nonsense.
+TEST_F(RecordedRunTest, ValuesInTheWrongUnit) {
+  struct WrongUnit {
+    const char* file;
+    const char* from;
+    const char* to;
+    int line;
+    const char* needle;
+  };
+  const WrongUnit cases[] = {
+      {"joints0/data.csv", "-0.5,0,0", "-28.6,0,0", 2, "degrees instead of"},
+      {"ground0/data.csv", "0.18", "180", 2, "millimetres instead of"},
+      {"ground0/data.csv", "0.18,0,0", "0.18,5.7,0", 2, "degrees instead of"},
+      {"run.yaml", "height: 0.18", "height: 180", 5, "millimetres instead of"},
+      {"cmd0/data.csv", "0.1,0", "100,0", 2, "mm/s instead of m/s"},
+      {"run.yaml", "[0.067, 0, 0.11]", "[67, 0, 110]", 10, "'head_tilt'"},
+      {"laser0/sensor.yaml", "0.035]", "35]", 3, "the plane's d"},
+  };
+  int index = 0;
+  for (const WrongUnit& c : cases) {
+    SCOPED_TRACE(std::string(c.file) + ": " + c.to);
+    const std::string run = testing::WriteSampleRun(
+        testing::TemporaryFolder("wrong-unit-" + std::to_string(index++)));
+    Edit(run + "/" + c.file, c.from, c.to);
+    ExpectReadError(run, c.file, c.line, c.needle);
+  }
+}
+
+// Rewrites the timestamp column of a CSV as timestamp / divisor.
+void DivideTimestamps(const std::string& path, int64_t divisor) {
+  std::stringstream in(ReadText(path)), out;
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t comma = line.find(',');
+    if (line[0] == '#' || comma == std::string::npos) {
+      out << line << "\n";
+      continue;
+    }
+    out << std::stoll(line.substr(0, comma)) / divisor << line.substr(comma)
+        << "\n";
+  }
+  WriteText(path, out.str());
+}
+
+TEST_F(RecordedRunTest, TimestampsInMicroseconds) {
+  // One file on another clock: it no longer covers the frames.
+  DivideTimestamps(run_ + "/joints0/data.csv", 1000);
+  ExpectReadError(run_, "joints0/data.csv", 0, "one clock, in nanoseconds");
+  // Every file in microseconds: the frames' spacing contradicts rate_hz.
+  for (const char* file : {"joints0", "ground0", "cmd0", "cam0"}) {
+    if (std::string(file) != "joints0") {
+      DivideTimestamps(run_ + "/" + file + "/data.csv", 1000);
+    }
+  }
+  ExpectReadError(run_, "cam0/data.csv", 0, "rate_hz 15");
+}
+
+TEST_F(RecordedRunTest, OdometryInMillimetres) {
+  const RecordedRun sample = ReadRecordedRun(run_);
+  fs::remove_all(run_ + "/cmd0");
+  fs::create_directories(run_ + "/odom0");
+  std::ofstream odom(run_ + "/odom0/data.csv");
+  odom << "#timestamp [ns],x [m],y [m],theta [rad]\n";
+  for (size_t i = 0; i < sample.joints.size(); ++i) {
+    // 0.1 m/s written in millimetres.
+    odom << sample.joints.timestamps_ns[i] << "," << 100.0 * 0.0333 * i
+         << ",0,0\n";
+  }
+  odom.close();
+  ExpectReadError(run_, "odom0/data.csv", 0, "millimetres instead of metres");
+}
+
 TEST_F(RecordedRunTest, ChainWithoutCamera) {
   Edit(run_ + "/run.yaml", "fixed: cam0", "fixed: head_link");
   ExpectReadError(run_, "run.yaml", 0, "cam0");

@@ -116,6 +116,7 @@ SimulatedStripeFrames MakeSimulatedStripeFrames(
                 base_from_world *
                 Eigen::Vector2d(hit.point_in_world.x(), hit.point_in_world.y());
             column.near_depth_edge = false;
+            column.on_floor = hit.surface == RayHit::kFloor;
             for (int dv = -3; dv <= 3; ++dv) {
               RayHit other;
               RayGap(world, camera, plane, world_from_cam, u, row + dv, &other);

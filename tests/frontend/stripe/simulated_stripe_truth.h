@@ -24,6 +24,7 @@ struct TrueStripeColumn {
   double row = 0;                // pixels, centres at integers
   Eigen::Vector2d xy_in_base;    // the lit point, metres
   bool near_depth_edge = false;  // another surface within 3 rows
+  bool on_floor = false;         // the lit point is on the floor
 };
 
 // A simulated run read back with its images decoded and the true stripe

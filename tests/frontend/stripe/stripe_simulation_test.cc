@@ -140,6 +140,9 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
   int bin_count[4] = {0, 0, 0, 0}, bin_ranged[4] = {0, 0, 0, 0};
   double bin_sum[4] = {0, 0, 0, 0}, bin_squares[4] = {0, 0, 0, 0},
          bin_range[4] = {0, 0, 0, 0};
+  // Floor and wall points apart: a bias on the floor moves the body height.
+  int surface_count[2] = {0, 0};
+  double surface_sum[2] = {0, 0}, surface_squares[2] = {0, 0};
   for (size_t frame = 0; frame < frames.images.size(); ++frame) {
     const StripeDetections result = detector.Detect(frames.images[frame]);
     const auto& detections = result.detections;
@@ -226,6 +229,10 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
                     r,
                     int(frames.true_columns[frame][d.column].near_depth_edge));
       }
+      const int surface = frames.true_columns[frame][d.column].on_floor;
+      ++surface_count[surface];
+      surface_sum[surface] += d.v - row;
+      surface_squares[surface] += (d.v - row) * (d.v - row);
       ++bin_count[bin];
       bin_sum[bin] += d.v - row;
       bin_squares[bin] += (d.v - row) * (d.v - row);
@@ -260,6 +267,14 @@ TEST(StripeOnSimulatedRun, Diagnostics) {
         std::sqrt(bin_squares[b] / std::max(1, bin_count[b])),
         bin_sum[b] / std::max(1, bin_count[b]),
         1e3 * std::sqrt(bin_range[b] / std::max(1, bin_ranged[b])));
+  }
+  for (int surface = 0; surface < 2; ++surface) {
+    const int n = std::max(1, surface_count[surface]);
+    std::printf("  %-9s %5d columns: row RMS %.3f px, mean %+.3f px\n",
+                surface == 1 ? "floor" : "walls",
+                surface_count[surface],
+                std::sqrt(surface_squares[surface] / n),
+                surface_sum[surface] / n);
   }
   std::printf(
       "  missed: weak %d, width %d, continuity %d, no candidate %d; near a "
