@@ -107,17 +107,42 @@ void SimulateRun(const SimulationOptions& options,
     camera = camera.Scaled(options.width, options.height);
   }
   const RunConfig config = Ers7RunConfig(scene.name);
-  const LaserPlaned nominal_plane = NominalLaserPlane();
+  if (options.laser_frame != "cam0" && options.laser_frame != "body") {
+    throw InputError("simulate", 0, "the laser frame must be cam0 or body");
+  }
+  const bool body_laser = options.laser_frame == "body";
+  // A body-mounted laser is the head's laser carried over to the body at
+  // the head's centre pose (time 0), so its stripe lands where the head's
+  // would; from there the head moves the camera alone.
+  const Rigid3d body_from_centre_camera =
+      config.chain.BodyFromCamera(HeadJointsAt(options.head, 0.0));
+  const auto in_body = [](const Rigid3d& body_from_camera,
+                          const LaserPlaned& plane_in_camera) {
+    return TransformPlane(body_from_camera.rotation,
+                          body_from_camera.translation,
+                          plane_in_camera);
+  };
+  const LaserPlaned nominal_plane =
+      body_laser ? in_body(body_from_centre_camera, NominalLaserPlane())
+                 : NominalLaserPlane();
 
   SimulationTruth truth;
   {
     Rng rng(HashCombine(seed, 1));
     if (options.perturb_calibration) {
-      truth.calibration =
-          PerturbCalibration(camera, nominal_plane, options.perturbation, &rng);
+      truth.calibration = PerturbCalibration(
+          camera, NominalLaserPlane(), options.perturbation, &rng);
     } else {
       truth.calibration.camera = camera;
-      truth.calibration.laser_plane = nominal_plane;
+      truth.calibration.laser_plane = NominalLaserPlane();
+    }
+    if (body_laser) {
+      // The perturbed plane as the true head would have carried it: the
+      // mount error moves the camera, not this laser.
+      truth.calibration.laser_plane = in_body(
+          body_from_centre_camera * truth.calibration.Cam0NominalFromCam0True(),
+          truth.calibration.laser_plane);
+      truth.calibration.laser_frame = "body";
     }
   }
   {
@@ -166,7 +191,7 @@ void SimulateRun(const SimulationOptions& options,
   run.config = config;
   run.camera.rate_hz = options.camera_rate_hz;
   run.camera.camera = camera;
-  run.laser.frame = "cam0";
+  run.laser.frame = options.laser_frame;
   run.laser.plane = nominal_plane;
   run.laser.color = "red";
   const std::string extension = options.jpeg_quality > 0 ? ".jpg" : ".png";
@@ -207,8 +232,17 @@ void SimulateRun(const SimulationOptions& options,
           camera_at(t + static_cast<int64_t>(std::llround(offset * 1e9))));
     }
     truth.subframes_total += subframes;
-    const cv::Mat image = renderer.Render(
-        poses, &truth.calibration.laser_plane, HashCombine(seed, 1000 + i));
+    LaserPlaned plane_in_camera = truth.calibration.laser_plane;
+    if (body_laser) {
+      // The head's pose at mid-exposure; blur sub-frames share it.
+      const Rigid3d camera_from_body =
+          (config.chain.BodyFromCamera(s.joints) * mount).inverse();
+      plane_in_camera = TransformPlane(camera_from_body.rotation,
+                                       camera_from_body.translation,
+                                       truth.calibration.laser_plane);
+    }
+    const cv::Mat image =
+        renderer.Render(poses, &plane_in_camera, HashCombine(seed, 1000 + i));
     const std::string filename = std::to_string(t) + extension;
     if (!cv::imwrite(
             staging + "/cam0/data/" + filename, image, encode_params)) {

@@ -38,6 +38,9 @@ struct SimulationOptions {
   double ground_angle_noise_radians = DegreesToRadians(0.3);
   double groundtruth_rate_hz = 30;
 
+  // Where the laser is mounted: "cam0" (on the head, the ERS-7 of the
+  // thesis) or "body" (fixed to the body; the head moves the camera alone).
+  std::string laser_frame = "cam0";
   bool perturb_calibration = true;  // false: truth = nominal
   CalibrationPerturbation perturbation;
   HeadMotionOptions head;

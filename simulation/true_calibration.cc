@@ -39,7 +39,7 @@ CalibrationFile ToCalibrationFile(const TrueCalibration& truth) {
   CalibrationFile file;
   CalibrationValues& v = file.values;
   v.camera = truth.camera;
-  v.laser_frame = "cam0";
+  v.laser_frame = truth.laser_frame;
   v.laser_plane = truth.laser_plane;
   v.camera_mount_xyz = truth.camera_mount_xyz;
   v.camera_mount_rpy = truth.camera_mount_rpy;

@@ -9,13 +9,16 @@
 
 #include <Eigen/Core>
 
+#include <string>
+
 namespace stripeslam {
 
 // The values a simulated run was rendered with, which the run's YAMLs give
 // only nominally: the back end's job is to recover them.
 struct TrueCalibration {
   PinholeCamera camera;
-  LaserPlaned laser_plane;  // in the true cam0 frame
+  LaserPlaned laser_plane;  // in laser_frame: the true cam0, or body
+  std::string laser_frame = "cam0";
   // cam0_nominal_from_cam0_true, applied after the chain's cam0 link.
   Eigen::Vector3d camera_mount_xyz = Eigen::Vector3d::Zero();
   Eigen::Vector3d camera_mount_rpy = Eigen::Vector3d::Zero();

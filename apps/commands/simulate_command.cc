@@ -47,6 +47,7 @@ struct SimulateArgs {
   bool distractors = false;
   double rate_hz = 15;
   bool no_blur = false;
+  std::string laser_frame = "cam0";
   std::string capture;
   std::string board = "9x6";
   double square = 0.025;
@@ -86,6 +87,11 @@ CommandRunner AddSimulate(CLI::App* parent) {
       ->default_val(15)
       ->check(CLI::PositiveNumber);
   sub->add_flag("--no-blur", args->no_blur, "Render without motion blur");
+  sub->add_option("--laser-frame",
+                  args->laser_frame,
+                  "Where the laser is mounted: cam0 (on the head) or body")
+      ->default_val("cam0")
+      ->check(CLI::IsMember({"cam0", "body"}));
   sub->add_option("--capture",
                   args->capture,
                   "Render a calibration capture instead of a run")
@@ -127,6 +133,7 @@ CommandRunner AddSimulate(CLI::App* parent) {
       options.jpeg_quality = args->jpeg;
       options.distractors = args->distractors;
       options.motion_blur = !args->no_blur;
+      options.laser_frame = args->laser_frame;
       options.quiet = Globals().quiet;
       SimulateRun(options, args->out);
     }

@@ -29,9 +29,11 @@ struct StripeSmoothingOptions {
   double min_quality = 0.2;  // detections below are dropped
   double max_range_m = 1.2;  // points farther from the camera dropped
   // Half window of a local quadratic fit that denoises the head joints
-  // (time_series_smoothing.h); 0 (the default) uses the readings as they
-  // are (docs/config.md says when it helps and when it does not).
-  double joint_smoothing_seconds = 0.0;
+  // (time_series_smoothing.h); 0 uses the readings as they are; < 0 (the
+  // default, "auto") smooths a body-mounted laser's joints with a window
+  // per joint chosen from the readings, and leaves a head laser's alone
+  // (docs/config.md says when smoothing helps and when it does not).
+  double joint_smoothing_seconds = -1.0;
 
   // Stage 1 matches submaps of this many seconds of frames, placed inside
   // by short-term odometry; the joint rounds give every keyframe of

@@ -97,8 +97,7 @@ class StripeSmoother {
       : options_(options) {
     const auto start = Clock::now();
     run_ = ReadRecordedRun(folder);
-    run_.joints =
-        SmoothTimeSeries(run_.joints, options_.joint_smoothing_seconds);
+    SmoothJoints();
     geometry_.chain = run_.config.chain;
     geometry_.laser = LaserPlaneParameterization(run_.laser.plane);
     geometry_.laser_frame = run_.laser.frame;
@@ -112,6 +111,31 @@ class StripeSmoother {
     }
     motion_ = MakeMotionModel(run_, options_.motion_file);
     stage_seconds_["read"] = SecondsSince(start);
+  }
+
+  // Head encoders read with white noise. A head laser moves with the
+  // camera, so a joint error only turns the frame's scan; a body laser's
+  // stripe is where the camera's ray meets a plane the head does not
+  // carry, and the same error moves the point along the ray by range^2 /
+  // baseline times it (2.5 cm at 0.5 m for 0.2 degrees). "auto" (< 0)
+  // therefore smooths only a body laser's joints, each with the window of
+  // least estimated error (time_series_smoothing.h).
+  void SmoothJoints() {
+    const double fixed = options_.joint_smoothing_seconds;
+    if (fixed >= 0) {
+      run_.joints = SmoothTimeSeries(run_.joints, fixed);
+      for (const std::string& joint : run_.joints.columns) {
+        joint_smoothing_[joint] = fixed;
+      }
+      return;
+    }
+    if (run_.laser.frame != "body") return;
+    std::vector<double> chosen;
+    run_.joints = SmoothTimeSeriesAdaptively(
+        run_.joints, {0.05, 0.1, 0.2, 0.4, 0.8}, &chosen);
+    for (size_t j = 0; j < chosen.size(); ++j) {
+      joint_smoothing_[run_.joints.columns[j]] = chosen[j];
+    }
   }
 
   SmoothingResult Run() {
@@ -1156,6 +1180,7 @@ class StripeSmoother {
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
+    report["joint_smoothing_seconds"] = joint_smoothing_;
     report["incremental_pass"] = incremental_pass_;
     report["incremental_aligned_stretches"] = aligned_stretches_;
     if (incremental_pass_) {
@@ -1213,6 +1238,7 @@ class StripeSmoother {
   double first_cost_ = -1, final_cost_ = 0;
   std::string termination_, last_summary_;
   std::map<std::string, double> stage_seconds_;
+  std::map<std::string, double> joint_smoothing_;  // half window per joint
 };
 
 }  // namespace

@@ -36,6 +36,17 @@ struct LaserPlane {
 
 using LaserPlaned = LaserPlane<double>;
 
+// The plane given in frame a, expressed in frame b (X_b = R X_a + t).
+template <typename T>
+LaserPlane<T> TransformPlane(const Eigen::Matrix<T, 3, 3>& b_from_a_rotation,
+                             const Eigen::Matrix<T, 3, 1>& b_from_a_translation,
+                             const LaserPlane<T>& plane_in_a) {
+  LaserPlane<T> plane_in_b;
+  plane_in_b.normal = b_from_a_rotation * plane_in_a.normal;
+  plane_in_b.d = plane_in_a.d - plane_in_b.normal.dot(b_from_a_translation);
+  return plane_in_b;
+}
+
 // Three-parameter perturbation of a nominal plane for optimization:
 //   n = normalize(n0 + a e1 + b e2),  d = d0 + delta_d
 // with (e1, e2) a fixed orthonormal basis of the plane of directions

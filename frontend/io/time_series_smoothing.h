@@ -2,6 +2,8 @@
 
 #include "frontend/io/time_series.h"
 
+#include <vector>
+
 namespace stripeslam {
 
 // The series with every sample replaced by a local quadratic fitted (least
@@ -14,5 +16,19 @@ namespace stripeslam {
 // they are.
 TimeSeries SmoothTimeSeries(const TimeSeries& series,
                             double half_window_seconds);
+
+// Each column smoothed with its own half window: the one of
+// `candidate_half_windows` (or none) with the least estimated error,
+// noise left (sigma^2 times the fit's leverage, ~2.25 / samples in the
+// window) plus motion cut (what the residual reading - fit holds beyond
+// the noise). The noise sigma comes from fourth differences (white noise
+// gives them a variance of 70 sigma^2; smooth motion next to nothing at
+// tens of Hz, even a head nodding twice a second). A column without noise
+// keeps its readings. `chosen_half_windows` (optional) receives each
+// column's window (0: none).
+TimeSeries SmoothTimeSeriesAdaptively(
+    const TimeSeries& series,
+    const std::vector<double>& candidate_half_windows,
+    std::vector<double>* chosen_half_windows = nullptr);
 
 }  // namespace stripeslam

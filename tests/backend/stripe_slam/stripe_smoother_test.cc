@@ -1,6 +1,7 @@
 #include "backend/stripe_slam/stripe_smoother.h"
 
 #include "backend/evaluation/groundtruth_metric.h"
+#include "frontend/geometry/angle.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
@@ -9,6 +10,7 @@
 #include "tests/support/sanitizers.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -241,6 +243,78 @@ TEST(StripeSmoother, IncrementalPassRemembersTheTurnGainAfterTheTurn) {
       result.report["incremental_odometry"]["yaw_gain_correction"];
   EXPECT_GT(estimated, 0.3 * (true_gain - 1));
   EXPECT_LT(estimated, 1.5 * (true_gain - 1));
+}
+
+// A laser fixed to the body (laser0 frame: body) while the head moves the
+// camera: the stripe is where the camera's ray meets a plane that does not
+// move with it, so the geometry runs through the chain twice, and a joint
+// reading's error moves a point along its ray (range^2 / baseline times
+// the error) instead of turning the scan. Seed 31's loop, 300 frames.
+struct BodyLaserRun {
+  GroundTruthMetric metric;
+  double plane_angle = 0, plane_offset = 0;
+  nlohmann::json joint_smoothing;
+};
+
+BodyLaserRun SmoothBodyLaserRun(const std::string& name,
+                                double joint_noise_radians,
+                                const StripeSmoothingOptions& smoothing) {
+  const std::string folder = testing::TemporaryFolder(name) + "/run";
+  SimulationOptions options;
+  options.scene = "loop";
+  options.seed = 31;
+  options.frames = 300;
+  options.laser_frame = "body";
+  options.joint_noise_radians = joint_noise_radians;
+  options.quiet = true;
+  SimulateRun(options, folder);
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  BodyLaserRun run;
+  run.metric = EvaluateAgainstGroundTruth(
+      result.trajectory, ReadGroundTruthCsv(folder + "/groundtruth/data.csv"));
+  const LaserPlaned truth =
+      *ReadCalibrationFile(folder + ".truth.yaml").values.laser_plane;
+  const LaserPlaned estimate = EstimatedPlane(result, folder);
+  run.plane_angle = AngleBetween(truth, estimate);
+  run.plane_offset = estimate.d - truth.d;
+  run.joint_smoothing = result.report["joint_smoothing_seconds"];
+  std::printf(
+      "%s: ATE %.4f m, plane %.3f deg and %+.2f mm off, joint "
+      "smoothing %s\n",
+      name.c_str(),
+      run.metric.ate_rmse_meters,
+      run.plane_angle * 180 / M_PI,
+      1e3 * run.plane_offset,
+      run.joint_smoothing.dump().c_str());
+  return run;
+}
+
+// With exact joint readings the body laser maps as well as a head laser
+// (this run with the head laser: ATE 0.026 m, plane 0.05 deg, 1.5 mm).
+TEST(StripeSmoother, BodyMountedLaserWithExactJoints) {
+  if (kSanitized) GTEST_SKIP() << "an accuracy check: too slow under ASan";
+  const BodyLaserRun run = SmoothBodyLaserRun("body-laser-exact", 0, {});
+  EXPECT_LT(run.metric.ate_rmse_meters, 0.03);
+  EXPECT_LT(run.plane_angle, DegreesToRadians(0.2));
+  EXPECT_LT(std::abs(run.plane_offset), 0.0025);
+}
+
+// With the simulator's 0.2 degree joint noise the readings must be smoothed
+// ("auto" does it for a body laser only): unsmoothed, the noise puts
+// centimetres on every point.
+TEST(StripeSmoother, BodyMountedLaserSmoothsNoisyJoints) {
+  if (kSanitized) GTEST_SKIP() << "an accuracy check: too slow under ASan";
+  StripeSmoothingOptions off;
+  off.joint_smoothing_seconds = 0;
+  const BodyLaserRun raw =
+      SmoothBodyLaserRun("body-laser-raw", DegreesToRadians(0.2), off);
+  const BodyLaserRun smoothed =
+      SmoothBodyLaserRun("body-laser-auto", DegreesToRadians(0.2), {});
+  ASSERT_EQ(smoothed.joint_smoothing.size(), 3u);
+  for (const auto& [joint, seconds] : smoothed.joint_smoothing.items()) {
+    EXPECT_GT(seconds.get<double>(), 0.1) << joint;
+  }
+  EXPECT_LT(smoothed.metric.ate_rmse_meters, 0.6 * raw.metric.ate_rmse_meters);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <unistd.h>
 
 namespace stripeslam {
 namespace {
@@ -13,7 +15,11 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string WriteText(const std::string& name, const std::string& text) {
-  const fs::path folder = fs::temp_directory_path() / "pose_graph_file_test";
+  // One folder per process: ctest runs this binary's tests in parallel
+  // processes, and two of them writing one shared bad.g2o read each other's.
+  const fs::path folder =
+      fs::temp_directory_path() /
+      ("stripeslam-pose-graph-file-test-" + std::to_string(::getpid()));
   fs::create_directories(folder);
   const std::string path = (folder / name).string();
   std::ofstream(path) << text;

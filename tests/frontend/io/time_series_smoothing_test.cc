@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace stripeslam {
@@ -71,6 +72,57 @@ TEST(TimeSeriesSmoothing, ZeroWindowOrTooFewSamplesKeepTheReadings) {
   // A 20 ms half window holds at most two 30 Hz samples.
   const TimeSeries narrow = SmoothTimeSeries(raw, 0.02);
   EXPECT_EQ(narrow.values, raw.values);
+}
+
+// A window per column from the readings themselves: wide for the slow
+// sweep, none for the noise-free constant column.
+TEST(TimeSeriesSmoothing, AdaptiveWindowsFollowTheNoiseAndTheMotion) {
+  const std::vector<double> ladder = {0.05, 0.1, 0.2, 0.4, 0.8};
+  const double noise = 0.0035;
+  std::vector<double> chosen;
+  const TimeSeries raw = PanSeries(noise, 5);
+  const TimeSeries smoothed = SmoothTimeSeriesAdaptively(raw, ladder, &chosen);
+  ASSERT_EQ(chosen.size(), 2u);
+  std::printf("chosen %.2f s, error %.5f\n", chosen[0], RmsError(smoothed));
+  EXPECT_GE(chosen[0], 0.2);
+  EXPECT_LT(RmsError(smoothed), 0.5 * noise);
+  EXPECT_EQ(chosen[1], 0.0);
+  EXPECT_EQ(smoothed.values.col(1), raw.values.col(1));
+}
+
+// A head that nods four times a second: a wide window would cut the nods,
+// so the choice stays narrow and the result is never worse than the
+// readings.
+TEST(TimeSeriesSmoothing, AdaptiveWindowsKeepFastMotion) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.0035);
+  TimeSeries raw;
+  raw.columns = {"head_tilt"};
+  const int n = 600;
+  raw.values.resize(n, 1);
+  const auto tilt = [](double t) { return 0.4 * std::sin(2 * kPi * 4 * t); };
+  for (int i = 0; i < n; ++i) {
+    raw.timestamps_ns.push_back(static_cast<int64_t>(i * 1e9 / 100));
+    raw.values(i, 0) = tilt(i / 100.0) + noise(rng);
+  }
+  std::vector<double> chosen;
+  const TimeSeries smoothed =
+      SmoothTimeSeriesAdaptively(raw, {0.05, 0.1, 0.2, 0.4}, &chosen);
+  std::printf("chosen %.2f s\n", chosen[0]);
+  EXPECT_LE(chosen[0], 0.05);
+  double raw_error = 0, smoothed_error = 0;
+  for (int i = 0; i < n; ++i) {
+    raw_error += std::pow(raw.values(i, 0) - tilt(i / 100.0), 2);
+    smoothed_error += std::pow(smoothed.values(i, 0) - tilt(i / 100.0), 2);
+  }
+  EXPECT_LE(smoothed_error, raw_error);
+  // The 0.2 s window this test's slow twin takes would have cut the nods.
+  const TimeSeries wide = SmoothTimeSeries(raw, 0.2);
+  double wide_error = 0;
+  for (int i = 0; i < n; ++i) {
+    wide_error += std::pow(wide.values(i, 0) - tilt(i / 100.0), 2);
+  }
+  EXPECT_GT(wide_error, 10 * raw_error);
 }
 
 }  // namespace
