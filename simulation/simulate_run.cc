@@ -234,7 +234,10 @@ void SimulateRun(const SimulationOptions& options,
     truth.subframes_total += subframes;
     LaserPlaned plane_in_camera = truth.calibration.laser_plane;
     if (body_laser) {
-      // The head's pose at mid-exposure; blur sub-frames share it.
+      // The head's pose at mid-exposure; blur sub-frames share it. The
+      // renderer puts the emitter at the foot of the plane's normal from
+      // the camera, so for a body laser its shadows and fan edges move
+      // with the head (approximate); the stripe's geometry is exact.
       const Rigid3d camera_from_body =
           (config.chain.BodyFromCamera(s.joints) * mount).inverse();
       plane_in_camera = TransformPlane(camera_from_body.rotation,
