@@ -163,8 +163,7 @@ void Renderer::RenderSubframe(const Rigid3d& world_from_camera,
   const Eigen::Vector3d& origin = world_from_camera.translation;
   LaserPlaned plane_in_world;
   if (plane_in_camera) {
-    plane_in_world.normal = rotation * plane_in_camera->normal;
-    plane_in_world.d = plane_in_camera->d - plane_in_world.normal.dot(origin);
+    plane_in_world = TransformPlane(world_from_camera, *plane_in_camera);
   }
   for (size_t i = 0; i < n; ++i) {
     hits[i] = world_.RayCast(origin, rotation * rays_[i]);

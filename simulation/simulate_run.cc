@@ -116,14 +116,8 @@ void SimulateRun(const SimulationOptions& options,
   // would; from there the head moves the camera alone.
   const Rigid3d body_from_centre_camera =
       config.chain.BodyFromCamera(HeadJointsAt(options.head, 0.0));
-  const auto in_body = [](const Rigid3d& body_from_camera,
-                          const LaserPlaned& plane_in_camera) {
-    return TransformPlane(body_from_camera.rotation,
-                          body_from_camera.translation,
-                          plane_in_camera);
-  };
   const LaserPlaned nominal_plane =
-      body_laser ? in_body(body_from_centre_camera, NominalLaserPlane())
+      body_laser ? TransformPlane(body_from_centre_camera, NominalLaserPlane())
                  : NominalLaserPlane();
 
   SimulationTruth truth;
@@ -139,7 +133,7 @@ void SimulateRun(const SimulationOptions& options,
     if (body_laser) {
       // The perturbed plane as the true head would have carried it: the
       // mount error moves the camera, not this laser.
-      truth.calibration.laser_plane = in_body(
+      truth.calibration.laser_plane = TransformPlane(
           body_from_centre_camera * truth.calibration.Cam0NominalFromCam0True(),
           truth.calibration.laser_plane);
       truth.calibration.laser_frame = "body";
@@ -240,9 +234,8 @@ void SimulateRun(const SimulationOptions& options,
       // with the head (approximate); the stripe's geometry is exact.
       const Rigid3d camera_from_body =
           (config.chain.BodyFromCamera(s.joints) * mount).inverse();
-      plane_in_camera = TransformPlane(camera_from_body.rotation,
-                                       camera_from_body.translation,
-                                       truth.calibration.laser_plane);
+      plane_in_camera =
+          TransformPlane(camera_from_body, truth.calibration.laser_plane);
     }
     const cv::Mat image =
         renderer.Render(poses, &plane_in_camera, HashCombine(seed, 1000 + i));

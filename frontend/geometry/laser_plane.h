@@ -1,5 +1,7 @@
 #pragma once
 
+#include "frontend/geometry/rigid3.h"
+
 #include <Eigen/Core>
 
 #include <cmath>
@@ -36,14 +38,13 @@ struct LaserPlane {
 
 using LaserPlaned = LaserPlane<double>;
 
-// The plane given in frame a, expressed in frame b (X_b = R X_a + t).
+// The plane given in frame a, expressed in frame b.
 template <typename T>
-LaserPlane<T> TransformPlane(const Eigen::Matrix<T, 3, 3>& b_from_a_rotation,
-                             const Eigen::Matrix<T, 3, 1>& b_from_a_translation,
+LaserPlane<T> TransformPlane(const Rigid3<T>& b_from_a,
                              const LaserPlane<T>& plane_in_a) {
   LaserPlane<T> plane_in_b;
-  plane_in_b.normal = b_from_a_rotation * plane_in_a.normal;
-  plane_in_b.d = plane_in_a.d - plane_in_b.normal.dot(b_from_a_translation);
+  plane_in_b.normal = b_from_a.rotation * plane_in_a.normal;
+  plane_in_b.d = plane_in_a.d - plane_in_b.normal.dot(b_from_a.translation);
   return plane_in_b;
 }
 
