@@ -2,6 +2,7 @@
 
 #include "calibration/stripe_clearance.h"
 #include "frontend/io/input_error.h"
+#include "frontend/util/median.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -26,12 +27,6 @@ cv::Vec3d BoardNormalInCamera(const cv::Vec3d& rvec) {
 double AngleDeg(const cv::Vec3d& a, const cv::Vec3d& b) {
   const double c = std::abs(a.dot(b)) / (cv::norm(a) * cv::norm(b));
   return std::acos(std::min(1.0, c)) * kDegrees;
-}
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 std::string TooFewViews(int found, int needed) {

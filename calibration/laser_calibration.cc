@@ -4,6 +4,7 @@
 #include "calibration/plane_fit.h"
 #include "calibration/stripe_clearance.h"
 #include "frontend/io/input_error.h"
+#include "frontend/util/median.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -272,9 +273,7 @@ LaserCalibration CalibrateLaserFromImages(
         widths.push_back(p.width_px);
       }
       if (!widths.empty()) {
-        std::nth_element(
-            widths.begin(), widths.begin() + widths.size() / 2, widths.end());
-        view.stripe_width_px = widths[widths.size() / 2];
+        view.stripe_width_px = UpperMedianInPlace(&widths);
       }
     }
     views.push_back(std::move(view));

@@ -1,5 +1,7 @@
 #include "calibration/laser_refinement.h"
 
+#include "frontend/util/median.h"
+
 #include <Eigen/Geometry>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -259,8 +261,8 @@ LaserRefinementResult RefineLaserPlane(const PinholeCamera& camera,
   }
   double median = 0.1;
   if (!all.empty()) {
-    std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
-    if (all[all.size() / 2] > 0) median = all[all.size() / 2];
+    const double middle = UpperMedianInPlace(&all);
+    if (middle > 0) median = middle;
   }
   std::vector<std::vector<double>> relative(views->size());
   for (size_t i = 0; i < views->size(); ++i) {

@@ -1,5 +1,7 @@
 #include "calibration/stripe_clearance.h"
 
+#include "frontend/util/median.h"
+
 #include <Eigen/QR>
 #include <opencv2/imgproc.hpp>
 
@@ -29,9 +31,7 @@ std::vector<bool> CornersClearOfStripe(const std::vector<cv::Point2f>& corners,
   }
   const Eigen::Vector3d c = a.colPivHouseholderQr().solve(b);
   if (!c.allFinite()) return clear;
-  std::nth_element(
-      widths.begin(), widths.begin() + widths.size() / 2, widths.end());
-  const double width = std::max(1.0, widths[widths.size() / 2]);
+  const double width = std::max(1.0, UpperMedianInPlace(&widths));
   const double clearance_px =
       std::clamp(CornerSpacing(corners, board) / 3, 2.0, 11.0) + 3.0 * width;
   size_t kept = 0;

@@ -2,6 +2,7 @@
 
 #include "frontend/io/csv_reader.h"
 #include "frontend/io/input_error.h"
+#include "frontend/util/median.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -338,10 +339,7 @@ std::vector<StripePixel> FindStripePixels(const cv::Mat& bgr,
   // profiles are cut by the board's pattern (a white corner between black
   // squares) or smeared.
   if (!widths.empty()) {
-    std::vector<double> sorted = widths;
-    std::nth_element(
-        sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double median = sorted[sorted.size() / 2];
+    const double median = UpperMedian(widths);
     std::vector<StripePixel> kept;
     for (size_t k = 0; k < pixels.size(); ++k) {
       if (std::abs(widths[k] - median) <= 0.2 * median) {

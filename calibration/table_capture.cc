@@ -6,6 +6,7 @@
 #include "frontend/io/recorded_run.h"
 #include "frontend/range/horizon.h"
 #include "frontend/stripe/stripe_detector.h"
+#include "frontend/util/median.h"
 
 #include <algorithm>
 #include <cmath>
@@ -115,9 +116,7 @@ TableCapture ReadTableCapture(const std::string& run_folder) {
                            "of the robot; check laser0's color and the "
                            "exposure");
     }
-    std::nth_element(
-        below.begin(), below.begin() + below.size() / 2, below.end());
-    frame.pixel_below_horizon = below[below.size() / 2];
+    frame.pixel_below_horizon = UpperMedianInPlace(&below);
     capture.frames.push_back(frame);
   }
 

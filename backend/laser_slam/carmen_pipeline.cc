@@ -1,6 +1,7 @@
 #include "backend/laser_slam/carmen_pipeline.h"
 
 #include "backend/laser_slam/scan_slam.h"
+#include "frontend/util/median.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,9 +73,7 @@ SmoothingResult SmoothCarmenLog(const CarmenLog& log,
     }
   }
   if (!offsets.empty()) {
-    std::nth_element(
-        offsets.begin(), offsets.begin() + offsets.size() / 2, offsets.end());
-    report["clock"]["logger_offset_seconds"] = offsets[offsets.size() / 2];
+    report["clock"]["logger_offset_seconds"] = UpperMedianInPlace(&offsets);
   }
   return result;
 }

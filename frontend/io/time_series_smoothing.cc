@@ -1,5 +1,7 @@
 #include "frontend/io/time_series_smoothing.h"
 
+#include "frontend/util/median.h"
+
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -46,9 +48,7 @@ namespace {
 double RobustRms(std::vector<double> values) {
   if (values.empty()) return 0;
   for (double& v : values) v = std::abs(v);
-  const auto middle = values.begin() + static_cast<long>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return 1.4826 * *middle;
+  return 1.4826 * UpperMedianInPlace(&values);
 }
 
 TimeSeries Column(const TimeSeries& series, Eigen::Index c) {
@@ -76,10 +76,7 @@ TimeSeries SmoothTimeSeriesAdaptively(
     spacing.push_back(1e-9 * static_cast<double>(series.timestamps_ns[i] -
                                                  series.timestamps_ns[i - 1]));
   }
-  std::nth_element(spacing.begin(),
-                   spacing.begin() + static_cast<long>(spacing.size() / 2),
-                   spacing.end());
-  const double rate_hz = 1.0 / spacing[spacing.size() / 2];
+  const double rate_hz = 1.0 / UpperMedianInPlace(&spacing);
   for (Eigen::Index c = 0; c < series.values.cols(); ++c) {
     const Eigen::VectorXd x = series.values.col(c);
     std::vector<double> fourth_differences;

@@ -1,6 +1,7 @@
 #include "frontend/io/unit_checks.h"
 
 #include "frontend/io/input_error.h"
+#include "frontend/util/median.h"
 
 #include <algorithm>
 #include <cmath>
@@ -68,8 +69,8 @@ void CheckRunTiming(const RecordedRun& run) {
       gaps.push_back(run.frames[i].timestamp_ns -
                      run.frames[i - 1].timestamp_ns);
     }
-    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-    const double median_s = 1e-9 * static_cast<double>(gaps[gaps.size() / 2]);
+    const double median_s =
+        1e-9 * static_cast<double>(UpperMedianInPlace(&gaps));
     const double ratio = median_s * run.camera.rate_hz;
     // Dropped frames double or triple the gap; a wrong unit is 1000x.
     if (ratio < 0.05 || ratio > 20) {

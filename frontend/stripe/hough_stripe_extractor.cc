@@ -1,5 +1,7 @@
 #include "frontend/stripe/hough_stripe_extractor.h"
 
+#include "frontend/util/median.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -54,10 +56,7 @@ void HoughStripeExtractor::Extract(
   for (int u = 0; u < bgr.cols; ++u) {
     std::vector<double>& candidates = rows_[u];
     if (candidates.empty()) continue;
-    std::nth_element(candidates.begin(),
-                     candidates.begin() + candidates.size() / 2,
-                     candidates.end());
-    row[u] = static_cast<int>(std::lround(candidates[candidates.size() / 2]));
+    row[u] = static_cast<int>(std::lround(UpperMedianInPlace(&candidates)));
   }
   for (int u = 0; u < bgr.cols; ++u) {
     if (row[u] >= 0) {

@@ -1,5 +1,7 @@
 #include "frontend/stripe/stripe_detector.h"
 
+#include "frontend/util/median.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -531,9 +533,7 @@ void StripeDetector::SmoothAlongStripe(StripeDetections* result) const {
     }
     double scale = 1.0;
     if (z_scratch_.size() >= 10) {
-      auto middle = z_scratch_.begin() + z_scratch_.size() / 2;
-      std::nth_element(z_scratch_.begin(), middle, z_scratch_.end());
-      scale = std::clamp(1.4826 * *middle, 0.5, 4.0);
+      scale = std::clamp(1.4826 * UpperMedianInPlace(&z_scratch_), 0.5, 4.0);
     }
     // Prefix sums, x and y relative to each run's first column.
     prefix_.assign(n + 1, {0, 0, 0, 0, 0, 0});
