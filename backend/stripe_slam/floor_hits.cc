@@ -158,52 +158,62 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
   };
   const int num_slots = static_cast<int>(slots.size());
   std::vector<std::pair<int, LaserPlaned>> finalists;  // (subset score, plane)
-  for (int iteration = 0; iteration < options.ransac_iterations; ++iteration) {
-    const int a = uniform(0, search.candidates);
-    const auto [begin, end] = slots[slot_of[a]];
-    if (end - begin < 2) continue;
-    const int b = uniform(begin, end);
-    const int offset = uniform(1, std::max(1, options.neighbour_frames) + 1) *
-                       (uniform(0, 2) == 0 ? -1 : 1);
-    const int slot = std::clamp(slot_of[a] + offset, 0, num_slots - 1);
-    if (slot == slot_of[a]) continue;
-    const int c = uniform(slots[slot].first, slots[slot].second);
-    Eigen::Vector3d normal =
-        (points[b] - points[a]).cross(points[c] - points[a]);
-    if (normal.norm() < 1e-9) continue;
-    LaserPlaned plane;
-    plane.normal = normal.normalized();
-    if (plane.normal.dot(prior_plane.normal) < 0) plane.normal = -plane.normal;
-    plane.d = -plane.normal.dot(points[a]);
-    if (!plausible(plane)) continue;
-    const int score = static_cast<int>(inliers_among(plane, subset).size());
-    if (score == 0) continue;
-    if (static_cast<int>(finalists.size()) < options.finalists) {
-      finalists.push_back({score, plane});
-    } else {
-      auto worst = std::min_element(
-          finalists.begin(), finalists.end(), [](const auto& x, const auto& y) {
-            return x.first < y.first;
-          });
-      if (score > worst->first) *worst = {score, plane};
-    }
-  }
   // The prior plane itself competes, so a run with too few floor points
   // for a sampled plane to win keeps it.
   std::vector<int> best = inliers_among(prior_plane, all);
   LaserPlaned best_plane = prior_plane;
-  for (const auto& [score, plane] : finalists) {
-    std::vector<int> inliers = inliers_among(plane, all);
-    if (inliers.size() > best.size()) {
-      best = std::move(inliers);
-      best_plane = plane;
-    }
-  }
   const auto enough = [&](size_t inliers) {
     return static_cast<int>(inliers) >= options.min_inliers &&
            static_cast<double>(inliers) >=
                options.min_inlier_fraction * search.candidates;
   };
+  // A far floor can hide from one round of draws (seed-101 loop: 2,000
+  // triples found no plane on two of three random seeds). More rounds
+  // continue the same random sequence only while no plane is enough, so a
+  // run whose floor the first round finds is unchanged.
+  const int rounds = std::max(1, options.ransac_rounds);
+  for (int round = 0; round == 0 || (round < rounds && !enough(best.size()));
+       ++round) {
+    for (int iteration = 0; iteration < options.ransac_iterations;
+         ++iteration) {
+      const int a = uniform(0, search.candidates);
+      const auto [begin, end] = slots[slot_of[a]];
+      if (end - begin < 2) continue;
+      const int b = uniform(begin, end);
+      const int offset = uniform(1, std::max(1, options.neighbour_frames) + 1) *
+                         (uniform(0, 2) == 0 ? -1 : 1);
+      const int slot = std::clamp(slot_of[a] + offset, 0, num_slots - 1);
+      if (slot == slot_of[a]) continue;
+      const int c = uniform(slots[slot].first, slots[slot].second);
+      Eigen::Vector3d normal =
+          (points[b] - points[a]).cross(points[c] - points[a]);
+      if (normal.norm() < 1e-9) continue;
+      LaserPlaned plane;
+      plane.normal = normal.normalized();
+      if (plane.normal.dot(prior_plane.normal) < 0)
+        plane.normal = -plane.normal;
+      plane.d = -plane.normal.dot(points[a]);
+      if (!plausible(plane)) continue;
+      const int score = static_cast<int>(inliers_among(plane, subset).size());
+      if (score == 0) continue;
+      if (static_cast<int>(finalists.size()) < options.finalists) {
+        finalists.push_back({score, plane});
+      } else {
+        auto worst = std::min_element(
+            finalists.begin(),
+            finalists.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+        if (score > worst->first) *worst = {score, plane};
+      }
+    }
+    for (const auto& [score, plane] : finalists) {
+      std::vector<int> inliers = inliers_among(plane, all);
+      if (inliers.size() > best.size()) {
+        best = std::move(inliers);
+        best_plane = plane;
+      }
+    }
+  }
   if (!enough(best.size())) return search;
   // Polish: refit to the inliers, re-collect, refit.
   for (int pass = 0; pass < 2; ++pass) {

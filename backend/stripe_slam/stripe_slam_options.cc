@@ -46,6 +46,7 @@ const std::map<std::string, Field>& Fields() {
       {"min_quality", MakeField(&O::min_quality)},
       {"max_range_m", MakeField(&O::max_range_m)},
       {"joint_smoothing_seconds", MakeField(&O::joint_smoothing_seconds)},
+      {"ground_smoothing_seconds", MakeField(&O::ground_smoothing_seconds)},
       {"submap_seconds", MakeField(&O::submap_seconds)},
       {"keyframe_seconds", MakeField(&O::keyframe_seconds)},
       {"incremental_step_seconds", MakeField(&O::incremental_step_seconds)},

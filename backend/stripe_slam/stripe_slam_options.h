@@ -34,6 +34,11 @@ struct StripeSmoothingOptions {
   // per joint chosen from the readings, and leaves a head laser's alone
   // (docs/config.md says when smoothing helps and when it does not).
   double joint_smoothing_seconds = -1.0;
+  // The same for ground0 (body height, pitch, roll); < 0 (the default,
+  // "auto") picks each column's window from its readings, whatever the
+  // laser's mount: a reading's height noise is metric, so it pulls the
+  // run's scale where the point residuals are scale-free (docs/config.md).
+  double ground_smoothing_seconds = -1.0;
 
   // Stage 1 matches submaps of this many seconds of frames, placed inside
   // by short-term odometry; the joint rounds give every keyframe of

@@ -98,6 +98,7 @@ class StripeSmoother {
     const auto start = Clock::now();
     run_ = ReadRecordedRun(folder);
     SmoothJoints();
+    SmoothGround();
     geometry_.chain = run_.config.chain;
     geometry_.laser = LaserPlaneParameterization(run_.laser.plane);
     geometry_.laser_frame = run_.laser.frame;
@@ -135,6 +136,31 @@ class StripeSmoother {
         run_.joints, {0.05, 0.1, 0.2, 0.4, 0.8}, &chosen);
     for (size_t j = 0; j < chosen.size(); ++j) {
       joint_smoothing_[run_.joints.columns[j]] = chosen[j];
+    }
+  }
+
+  // ground0's height noise (2 mm a sample in the simulator) is metric while
+  // the point and floor residuals are scale-free: growing the whole run
+  // (plane offset, camera height, odometry scale together) shrinks the
+  // noise's share of every floor residual, so noisier readings pull the
+  // run's scale further (the rooms runaway, docs/results.md). The walk
+  // moves the body slowly next to 30 Hz readings, so auto smooths every
+  // column with its window of least estimated error.
+  void SmoothGround() {
+    if (!run_.ground) return;
+    const double fixed = options_.ground_smoothing_seconds;
+    if (fixed >= 0) {
+      run_.ground = SmoothTimeSeries(*run_.ground, fixed);
+      for (const std::string& column : run_.ground->columns) {
+        ground_smoothing_[column] = fixed;
+      }
+      return;
+    }
+    std::vector<double> chosen;
+    run_.ground = SmoothTimeSeriesAdaptively(
+        *run_.ground, {0.05, 0.1, 0.2, 0.4, 0.8}, &chosen);
+    for (size_t j = 0; j < chosen.size(); ++j) {
+      ground_smoothing_[run_.ground->columns[j]] = chosen[j];
     }
   }
 
@@ -1181,6 +1207,7 @@ class StripeSmoother {
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
     report["joint_smoothing_seconds"] = joint_smoothing_;
+    report["ground_smoothing_seconds"] = ground_smoothing_;
     report["incremental_pass"] = incremental_pass_;
     report["incremental_aligned_stretches"] = aligned_stretches_;
     if (incremental_pass_) {
@@ -1238,7 +1265,8 @@ class StripeSmoother {
   double first_cost_ = -1, final_cost_ = 0;
   std::string termination_, last_summary_;
   std::map<std::string, double> stage_seconds_;
-  std::map<std::string, double> joint_smoothing_;  // half window per joint
+  std::map<std::string, double> joint_smoothing_;   // half window per joint
+  std::map<std::string, double> ground_smoothing_;  // per ground0 column
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
+#include "frontend/io/time_series_smoothing.h"
 #include "simulation/simulate_run.h"
 #include "tests/support/sample_run.h"
 #include "tests/support/sanitizers.h"
@@ -169,6 +170,52 @@ TEST(StripeSmoother, FloorHitsFoundWhenTheLaserMeetsTheFloorFarAway) {
       *ReadCalibrationFile(folder + ".truth.yaml").values.laser_plane;
   const LaserPlaned nominal = ReadRecordedRun(folder, true).laser.plane;
   EXPECT_LT(AngleBetween(estimate, truth), 0.35 * AngleBetween(nominal, truth));
+}
+
+// ground0's readings (2 mm and 0.3 degrees of noise a sample at 30 Hz in
+// the simulator) are smoothed column by column before use: the fit comes
+// closer to the noise-free body attitude than the readings (the walk's
+// bob is slow next to the rate), and the report lists the windows.
+TEST(StripeSmoother, SmoothsTheGroundReadings) {
+  const std::string folder =
+      testing::TemporaryFolder("smoother-ground") + "/run";
+  SimulationOptions options;
+  options.scene = "loop";
+  options.seed = 31;
+  options.frames = 100;
+  options.quiet = true;
+  SimulationTruth truth;
+  SimulateRun(options, folder, &truth);
+  const TimeSeries readings = *ReadRecordedRun(folder).ground;
+  const TimeSeries smoothed =
+      SmoothTimeSeriesAdaptively(readings, {0.05, 0.1, 0.2, 0.4, 0.8});
+  ASSERT_EQ(truth.ground_noise_free.size(), readings.size());
+  for (int c = 0; c < readings.num_columns(); ++c) {
+    const Eigen::VectorXd exact = truth.ground_noise_free.values.col(c);
+    const double raw = (readings.values.col(c) - exact).norm();
+    const double fit = (smoothed.values.col(c) - exact).norm();
+    std::printf("%s: error %.3g -> %.3g (RMS)\n",
+                readings.columns[c].c_str(),
+                raw / std::sqrt(readings.size()),
+                fit / std::sqrt(readings.size()));
+    EXPECT_LT(fit, 0.8 * raw) << readings.columns[c];
+  }
+
+  StripeSmoothingOptions smoothing;
+  smoothing.em_iterations = 0;
+  smoothing.loop_closure = false;
+  const SmoothingResult result = SmoothRecordedRun(folder, smoothing);
+  const nlohmann::json& windows = result.report["ground_smoothing_seconds"];
+  ASSERT_EQ(windows.size(), 3u);
+  for (const auto& [column, seconds] : windows.items()) {
+    EXPECT_GT(seconds.get<double>(), 0) << column;
+  }
+  smoothing.ground_smoothing_seconds = 0;
+  const SmoothingResult off = SmoothRecordedRun(folder, smoothing);
+  for (const auto& [column, seconds] :
+       off.report["ground_smoothing_seconds"].items()) {
+    EXPECT_EQ(seconds.get<double>(), 0) << column;
+  }
 }
 
 // The covariance in calibration.yaml marginalizes the poses and the
