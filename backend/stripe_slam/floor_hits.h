@@ -25,8 +25,9 @@ struct FloorHitSearchOptions {
   double violation_distance_m = 0.006;
   double max_violation_fraction = 0.005;
   int ransac_iterations = 2000;
-  // Rounds of ransac_iterations more, drawn only while no plane has enough
-  // inliers (a far floor: 6 % of the candidates on the seed-101 loop).
+  // Up to this many rounds of ransac_iterations triples; the rounds after
+  // the first are drawn only while no plane has enough inliers (a far
+  // floor: 6 % of the candidates on the seed-101 loop).
   int ransac_rounds = 4;
   // Triples take their third point from a frame at most this many frames
   // away from the first two's.

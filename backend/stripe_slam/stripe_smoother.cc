@@ -133,7 +133,7 @@ class StripeSmoother {
     if (run_.laser.frame != "body") return;
     std::vector<double> chosen;
     run_.joints = SmoothTimeSeriesAdaptively(
-        run_.joints, {0.05, 0.1, 0.2, 0.4, 0.8}, &chosen);
+        run_.joints, kAutoSmoothingHalfWindows, &chosen);
     for (size_t j = 0; j < chosen.size(); ++j) {
       joint_smoothing_[run_.joints.columns[j]] = chosen[j];
     }
@@ -158,7 +158,7 @@ class StripeSmoother {
     }
     std::vector<double> chosen;
     run_.ground = SmoothTimeSeriesAdaptively(
-        *run_.ground, {0.05, 0.1, 0.2, 0.4, 0.8}, &chosen);
+        *run_.ground, kAutoSmoothingHalfWindows, &chosen);
     for (size_t j = 0; j < chosen.size(); ++j) {
       ground_smoothing_[run_.ground->columns[j]] = chosen[j];
     }

@@ -31,4 +31,9 @@ TimeSeries SmoothTimeSeriesAdaptively(
     const std::vector<double>& candidate_half_windows,
     std::vector<double>* chosen_half_windows = nullptr);
 
+// The half windows [s] "auto" smoothing of robot readings chooses among:
+// from a couple of samples at tens of Hz to most of a head sweep.
+inline const std::vector<double> kAutoSmoothingHalfWindows = {
+    0.05, 0.1, 0.2, 0.4, 0.8};
+
 }  // namespace stripeslam

@@ -188,7 +188,7 @@ TEST(StripeSmoother, SmoothsTheGroundReadings) {
   SimulateRun(options, folder, &truth);
   const TimeSeries readings = *ReadRecordedRun(folder).ground;
   const TimeSeries smoothed =
-      SmoothTimeSeriesAdaptively(readings, {0.05, 0.1, 0.2, 0.4, 0.8});
+      SmoothTimeSeriesAdaptively(readings, kAutoSmoothingHalfWindows);
   ASSERT_EQ(truth.ground_noise_free.size(), readings.size());
   for (int c = 0; c < readings.num_columns(); ++c) {
     const Eigen::VectorXd exact = truth.ground_noise_free.values.col(c);
