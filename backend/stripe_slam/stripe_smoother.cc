@@ -90,6 +90,24 @@ struct RoundScope {
 // the current one.
 constexpr double kFrontEndRangeSlack = 2.0;
 
+// Readings (joints0, ground0) smoothed with one half window for every
+// column (>= 0; 0 keeps them) or, for "auto" (< 0), each column with its
+// window of least estimated error (time_series_smoothing.h); `windows`
+// receives the half window used per column, for the report.
+TimeSeries SmoothReadings(const TimeSeries& readings,
+                          double half_window_seconds,
+                          std::map<std::string, double>* windows) {
+  std::vector<double> chosen(readings.columns.size(), half_window_seconds);
+  TimeSeries smoothed = half_window_seconds >= 0
+                            ? SmoothTimeSeries(readings, half_window_seconds)
+                            : SmoothTimeSeriesAdaptively(
+                                  readings, kAutoSmoothingHalfWindows, &chosen);
+  for (size_t j = 0; j < chosen.size(); ++j) {
+    (*windows)[readings.columns[j]] = chosen[j];
+  }
+  return smoothed;
+}
+
 class StripeSmoother {
  public:
   StripeSmoother(const std::string& folder,
@@ -122,21 +140,9 @@ class StripeSmoother {
   // therefore smooths only a body laser's joints, each with the window of
   // least estimated error (time_series_smoothing.h).
   void SmoothJoints() {
-    const double fixed = options_.joint_smoothing_seconds;
-    if (fixed >= 0) {
-      run_.joints = SmoothTimeSeries(run_.joints, fixed);
-      for (const std::string& joint : run_.joints.columns) {
-        joint_smoothing_[joint] = fixed;
-      }
-      return;
-    }
-    if (run_.laser.frame != "body") return;
-    std::vector<double> chosen;
-    run_.joints = SmoothTimeSeriesAdaptively(
-        run_.joints, kAutoSmoothingHalfWindows, &chosen);
-    for (size_t j = 0; j < chosen.size(); ++j) {
-      joint_smoothing_[run_.joints.columns[j]] = chosen[j];
-    }
+    const double half_window = options_.joint_smoothing_seconds;
+    if (half_window < 0 && run_.laser.frame != "body") return;
+    run_.joints = SmoothReadings(run_.joints, half_window, &joint_smoothing_);
   }
 
   // ground0's height noise (2 mm a sample in the simulator) is metric while
@@ -148,20 +154,8 @@ class StripeSmoother {
   // column with its window of least estimated error.
   void SmoothGround() {
     if (!run_.ground) return;
-    const double fixed = options_.ground_smoothing_seconds;
-    if (fixed >= 0) {
-      run_.ground = SmoothTimeSeries(*run_.ground, fixed);
-      for (const std::string& column : run_.ground->columns) {
-        ground_smoothing_[column] = fixed;
-      }
-      return;
-    }
-    std::vector<double> chosen;
-    run_.ground = SmoothTimeSeriesAdaptively(
-        *run_.ground, kAutoSmoothingHalfWindows, &chosen);
-    for (size_t j = 0; j < chosen.size(); ++j) {
-      ground_smoothing_[run_.ground->columns[j]] = chosen[j];
-    }
+    run_.ground = SmoothReadings(
+        *run_.ground, options_.ground_smoothing_seconds, &ground_smoothing_);
   }
 
   SmoothingResult Run() {
