@@ -104,26 +104,38 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
     return std::acos(cos_tilt) <= options.max_tilt_from_prior_rad &&
            std::abs(plane.d - prior_plane.d) <= options.max_offset_from_prior_m;
   };
-  // Inliers of a plane among `indices` (candidates), or none when the
-  // plane is impossible: a pixel whose ray meets the floor before it meets
-  // the laser plane would be a stripe seen under the floor. Walls put the
-  // floor point beyond the plane, a wrong plane fitted through such points
-  // puts others before it.
+  // Inliers of a plane among `indices` (candidates) and their score, or
+  // none when the plane is impossible: a pixel whose ray meets the floor
+  // before it meets the laser plane would be a stripe seen under the floor.
+  // Walls put the floor point beyond the plane, a wrong plane fitted
+  // through such points puts others before it. The score weighs each
+  // inlier by how close it lies (1 - (distance / band)^2, the truncated
+  // quadratic of MSAC): a plane through the floor holds its points at the
+  // noise, a tilted one through a hallway's wall points spreads them over
+  // the whole band.
+  struct Inliers {
+    std::vector<int> indices;
+    double score = 0;
+  };
   const auto inliers_among = [&](const LaserPlaned& plane,
                                  const std::vector<int>& indices) {
-    std::vector<int> inliers;
+    Inliers inliers;
     int violations = 0;
     for (int i : indices) {
       const double distance = plane.Distance(points[i]);
       if (std::abs(distance) < options.inlier_distance_m) {
-        inliers.push_back(i);
+        inliers.indices.push_back(i);
+        inliers.score +=
+            options.score_by_closeness
+                ? 1 - std::pow(distance / options.inlier_distance_m, 2)
+                : 1;
       } else if (distance * plane.Distance(cameras[i]) > 0 &&
                  std::abs(distance) > options.violation_distance_m) {
         ++violations;
       }
     }
     if (violations > options.max_violation_fraction * indices.size()) {
-      inliers.clear();
+      inliers = {};
     }
     return inliers;
   };
@@ -157,10 +169,11 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
     return std::uniform_int_distribution<int>(begin, end - 1)(random);
   };
   const int num_slots = static_cast<int>(slots.size());
-  std::vector<std::pair<int, LaserPlaned>> finalists;  // (subset score, plane)
+  // (subset score, plane)
+  std::vector<std::pair<double, LaserPlaned>> finalists;
   // The prior plane itself competes, so a run with too few floor points
   // for a sampled plane to win keeps it.
-  std::vector<int> best = inliers_among(prior_plane, all);
+  Inliers best = inliers_among(prior_plane, all);
   LaserPlaned best_plane = prior_plane;
   const auto enough = [&](size_t inliers) {
     return static_cast<int>(inliers) >= options.min_inliers &&
@@ -172,7 +185,8 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
   // continue the same random sequence only while no plane is enough, so a
   // run whose floor the first round finds is unchanged.
   const int rounds = std::max(1, options.ransac_rounds);
-  for (int round = 0; round == 0 || (round < rounds && !enough(best.size()));
+  for (int round = 0;
+       round == 0 || (round < rounds && !enough(best.indices.size()));
        ++round) {
     for (int iteration = 0; iteration < options.ransac_iterations;
          ++iteration) {
@@ -194,8 +208,8 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
         plane.normal = -plane.normal;
       plane.d = -plane.normal.dot(points[a]);
       if (!plausible(plane)) continue;
-      const int score = static_cast<int>(inliers_among(plane, subset).size());
-      if (score == 0) continue;
+      const double score = inliers_among(plane, subset).score;
+      if (score <= 0) continue;
       if (static_cast<int>(finalists.size()) < options.finalists) {
         finalists.push_back({score, plane});
       } else {
@@ -207,32 +221,34 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
       }
     }
     for (const auto& [score, plane] : finalists) {
-      std::vector<int> inliers = inliers_among(plane, all);
-      if (inliers.size() > best.size()) {
+      Inliers inliers = inliers_among(plane, all);
+      if (inliers.score > best.score) {
         best = std::move(inliers);
         best_plane = plane;
       }
     }
   }
-  if (!enough(best.size())) return search;
+  if (!enough(best.indices.size())) return search;
   // Polish: refit to the inliers, re-collect, refit.
   for (int pass = 0; pass < 2; ++pass) {
-    const LaserPlaned refit = FitPlane(points, best, prior_plane.normal);
+    const LaserPlaned refit =
+        FitPlane(points, best.indices, prior_plane.normal);
     if (!plausible(refit)) break;
-    std::vector<int> inliers = inliers_among(refit, all);
-    if (!enough(inliers.size())) break;
+    Inliers inliers = inliers_among(refit, all);
+    if (!enough(inliers.indices.size())) break;
     best_plane = refit;
     best = std::move(inliers);
   }
   double sum_squares = 0;
-  for (int i : best) {
+  for (int i : best.indices) {
     search.floor_hit[owner[i]] = true;
     sum_squares += std::pow(best_plane.Distance(points[i]), 2);
   }
   search.found = true;
   search.plane = best_plane;
-  search.inliers = static_cast<int>(best.size());
-  search.rms_m = std::sqrt(sum_squares / static_cast<double>(best.size()));
+  search.inliers = static_cast<int>(best.indices.size());
+  search.rms_m =
+      std::sqrt(sum_squares / static_cast<double>(best.indices.size()));
   return search;
 }
 
