@@ -35,6 +35,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kNominalOdometry[kOdometrySize] = {1.0, 0.0, 0.0, 0.0};
+// The odometry block's entries as report.json names them.
+constexpr const char* kOdometryNames[kOdometrySize] = {
+    "odometry_scale",
+    "heading_drift_rad_per_m",
+    "yaw_gain_correction",
+    "lateral_drift_m_per_m"};
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -1012,6 +1018,7 @@ class StripeSmoother {
     double* laser = variables_.laser.data();
     double* mount = variables_.mount.data();
     double* ground = variables_.ground.data();
+    double* odometry = variables_.odometry.data();
     ceres::Covariance::Options covariance_options;
     // SPARSE_QR, not DENSE_SVD: Debian's libceres instantiates Eigen's
     // BDCSVD with other alignment settings than ours, which ASan reports as
@@ -1019,16 +1026,20 @@ class StripeSmoother {
     covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);
     std::vector<std::pair<const double*, const double*>> blocks = {
-        {laser, laser}, {mount, mount}, {ground, ground}};
+        {laser, laser}, {mount, mount}, {ground, ground}, {odometry, odometry}};
     if (!covariance.Compute(blocks, &problem)) return;
     Eigen::Matrix3d laser_cov, ground_cov;
     Eigen::Matrix<double, 6, 6> mount_cov;
+    Eigen::Matrix<double, kOdometrySize, kOdometrySize, Eigen::RowMajor>
+        odometry_cov;
     covariance.GetCovarianceBlock(laser, laser, laser_cov.data());
     covariance.GetCovarianceBlock(mount, mount, mount_cov.data());
     covariance.GetCovarianceBlock(ground, ground, ground_cov.data());
+    covariance.GetCovarianceBlock(odometry, odometry, odometry_cov.data());
     laser_std_ = laser_cov.diagonal().cwiseMax(0).cwiseSqrt();
     mount_std_ = mount_cov.diagonal().cwiseMax(0).cwiseSqrt();
     ground_std_ = ground_cov.diagonal().cwiseMax(0).cwiseSqrt();
+    odometry_std_ = odometry_cov.diagonal().cwiseMax(0).cwiseSqrt();
   }
 
   CalibrationValues ValuesOf(const Variables& v) const {
@@ -1108,10 +1119,11 @@ class StripeSmoother {
   // The odometry block as report.json shows it.
   static nlohmann::json OdometryReport(
       const std::array<double, kOdometrySize>& odometry) {
-    return {{"odometry_scale", odometry[0]},
-            {"heading_drift_rad_per_m", odometry[1]},
-            {"yaw_gain_correction", odometry[2]},
-            {"lateral_drift_m_per_m", odometry[3]}};
+    nlohmann::json report;
+    for (int i = 0; i < kOdometrySize; ++i) {
+      report[kOdometryNames[i]] = odometry[i];
+    }
+    return report;
   }
 
   SmoothingResult MakeResult() const {
@@ -1197,6 +1209,23 @@ class StripeSmoother {
              ? (options_.em_iterations == 0 ? "submap SLAM" : "joint rounds")
              : "submap SLAM at the refined calibration"}};
     report["calibration"].update(OdometryReport(joint_odometry_));
+    if (odometry_std_) {
+      // Where the walls do not constrain the odometry scale (a straight
+      // corridor), the walk's length is only as good as the motion model.
+      const double prior[kOdometrySize] = {
+          options_.prior_odometry_scale,
+          options_.prior_heading_drift_rad_per_m,
+          options_.prior_yaw_gain,
+          options_.prior_lateral_drift_m_per_m};
+      std::array<double, kOdometrySize> std;
+      nlohmann::json by_data = nlohmann::json::array();
+      for (int i = 0; i < kOdometrySize; ++i) {
+        std[i] = (*odometry_std_)(i);
+        if (std[i] < 0.5 * prior[i]) by_data.push_back(kOdometryNames[i]);
+      }
+      report["calibration"]["odometry_std"] = OdometryReport(std);
+      report["calibration"]["odometry_constrained_by_data"] = by_data;
+    }
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_}};
@@ -1249,6 +1278,7 @@ class StripeSmoother {
   std::vector<PoseGraphEdge> loop_closures_;  // from stage 1, keyframes
   std::optional<Eigen::Vector3d> laser_std_, ground_std_;
   std::optional<Eigen::Matrix<double, 6, 1>> mount_std_;
+  std::optional<Eigen::Matrix<double, kOdometrySize, 1>> odometry_std_;
 
   int bad_frames_ = 0;
   std::vector<std::string> bad_frame_reasons_;

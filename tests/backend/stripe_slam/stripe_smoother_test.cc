@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace stripeslam {
 namespace {
@@ -246,6 +247,32 @@ TEST(StripeSmoother, PlaneOffsetSigmaIncludesTheRunsScale) {
   // ... and it is still the data's: well inside the prior.
   EXPECT_LT((*calibration.values.laser_plane_std)(2),
             0.5 * smoothing.prior_plane_offset_m);
+  // The odometry scale shares that gauge: its sigma in report.json cannot
+  // be below the run's scale sigma, nor above its own prior's; an entry is
+  // listed as constrained by data exactly when its sigma is below half the
+  // prior's.
+  const nlohmann::json& odometry = result.report["calibration"];
+  ASSERT_TRUE(odometry.contains("odometry_std"));
+  const double scale_std = odometry["odometry_std"]["odometry_scale"];
+  std::printf("odometry scale sigma %.4f, constrained by data: %s\n",
+              scale_std,
+              odometry["odometry_constrained_by_data"].dump().c_str());
+  EXPECT_GT(scale_std, 0.8 * scale_sigma);
+  EXPECT_LE(scale_std, smoothing.prior_odometry_scale * (1 + 1e-9));
+  const std::map<std::string, double> priors = {
+      {"odometry_scale", smoothing.prior_odometry_scale},
+      {"heading_drift_rad_per_m", smoothing.prior_heading_drift_rad_per_m},
+      {"yaw_gain_correction", smoothing.prior_yaw_gain},
+      {"lateral_drift_m_per_m", smoothing.prior_lateral_drift_m_per_m}};
+  ASSERT_EQ(odometry["odometry_std"].size(), priors.size());
+  for (const auto& [name, prior] : priors) {
+    const double sigma = odometry["odometry_std"][name];
+    bool listed = false;
+    for (const auto& entry : odometry["odometry_constrained_by_data"]) {
+      listed |= entry.get<std::string>() == name;
+    }
+    EXPECT_EQ(listed, sigma < 0.5 * prior) << name << " sigma " << sigma;
+  }
 }
 
 // The range limit holds at the refined calibration, not the nominal one.
