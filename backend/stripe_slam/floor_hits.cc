@@ -169,7 +169,7 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
     return std::uniform_int_distribution<int>(begin, end - 1)(random);
   };
   const int num_slots = static_cast<int>(slots.size());
-  // (subset score, plane)
+  // The best few hypotheses on the subset: (score, plane).
   std::vector<std::pair<double, LaserPlaned>> finalists;
   // The prior plane itself competes, so a run with too few floor points
   // for a sampled plane to win keeps it.

@@ -37,15 +37,15 @@ struct FloorHitSearchOptions {
   int scoring_subset = 4000;
   int finalists = 8;
   int min_inliers = 200;
-  // Planes are ranked by their inliers' closeness, sum(1 - (distance /
-  // inlier_distance_m)^2) (MSAC's truncated quadratic); false ranks them by
-  // inlier count (plain RANSAC), for comparison.
-  bool score_by_closeness = true;
   // ... and at least this fraction of the candidates: a run whose laser
   // meets the floor out of range has no floor hits, and a plane through a
   // few coincidental wall points must not replace the prior. A shallow
   // laser meets the floor far away: 6-15 % of the candidates.
   double min_inlier_fraction = 0.05;
+  // Planes are ranked by their inliers' closeness, sum(1 - (distance /
+  // inlier_distance_m)^2) (MSAC's truncated quadratic); false ranks them by
+  // inlier count (plain RANSAC), for comparison.
+  bool score_by_closeness = true;
   uint32_t seed = 1;
 };
 

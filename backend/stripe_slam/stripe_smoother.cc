@@ -24,6 +24,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -947,6 +949,13 @@ class StripeSmoother {
     int bounded;
   };
 
+  std::vector<double> OdometryPriorSigmas() const {
+    return {options_.prior_odometry_scale,
+            options_.prior_heading_drift_rad_per_m,
+            options_.prior_yaw_gain,
+            options_.prior_lateral_drift_m_per_m};
+  }
+
   std::vector<PriorBlock> PriorBlocks() {
     const StripeSmoothingOptions& o = options_;
     return {
@@ -973,10 +982,7 @@ class StripeSmoother {
          3},
         {variables_.odometry.data(),
          kNominalOdometry,
-         {o.prior_odometry_scale,
-          o.prior_heading_drift_rad_per_m,
-          o.prior_yaw_gain,
-          o.prior_lateral_drift_m_per_m},
+         OdometryPriorSigmas(),
          kOdometrySize},
     };
   }
@@ -1212,18 +1218,18 @@ class StripeSmoother {
     if (odometry_std_) {
       // Where the walls do not constrain the odometry scale (a straight
       // corridor), the walk's length is only as good as the motion model.
-      const double prior[kOdometrySize] = {
-          options_.prior_odometry_scale,
-          options_.prior_heading_drift_rad_per_m,
-          options_.prior_yaw_gain,
-          options_.prior_lateral_drift_m_per_m};
-      std::array<double, kOdometrySize> std;
+      const std::vector<double> prior = OdometryPriorSigmas();
+      std::array<double, kOdometrySize> sigma;
       nlohmann::json by_data = nlohmann::json::array();
       for (int i = 0; i < kOdometrySize; ++i) {
-        std[i] = (*odometry_std_)(i);
-        if (std[i] < 0.5 * prior[i]) by_data.push_back(kOdometryNames[i]);
+        // Six significant digits: the sparse QR's last digits vary from run
+        // to run (as in calibration.yaml, which keeps twelve).
+        char text[32];
+        std::snprintf(text, sizeof(text), "%.6g", (*odometry_std_)(i));
+        sigma[i] = std::strtod(text, nullptr);
+        if (sigma[i] < 0.5 * prior[i]) by_data.push_back(kOdometryNames[i]);
       }
-      report["calibration"]["odometry_std"] = OdometryReport(std);
+      report["calibration"]["odometry_std"] = OdometryReport(sigma);
       report["calibration"]["odometry_constrained_by_data"] = by_data;
     }
     report["submap_slam"] = slam_report_;
