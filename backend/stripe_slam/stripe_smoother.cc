@@ -116,6 +116,12 @@ TimeSeries SmoothReadings(const TimeSeries& readings,
   return smoothed;
 }
 
+// A parameter is constrained by the data when the data shrank its prior's
+// sigma by at least half.
+bool ConstrainedByData(double posterior_sigma, double prior_sigma) {
+  return posterior_sigma < 0.5 * prior_sigma;
+}
+
 class StripeSmoother {
  public:
   StripeSmoother(const std::string& folder,
@@ -1084,19 +1090,15 @@ class StripeSmoother {
       file.values.camera_mount_std_rpy = mount_std_->head<3>();
       file.values.camera_mount_std_xyz = mount_std_->tail<3>();
       file.values.ground_bias_std = ground_std_;
-      // Constrained: the data shrank the prior's sigma by at least half.
-      const auto shrunk = [](double posterior, double prior) {
-        return posterior < 0.5 * prior;
-      };
-      if (shrunk((*laser_std_)(0), o.prior_plane_tilt_rad) ||
-          shrunk((*laser_std_)(1), o.prior_plane_tilt_rad) ||
-          shrunk((*laser_std_)(2), o.prior_plane_offset_m)) {
+      if (ConstrainedByData((*laser_std_)(0), o.prior_plane_tilt_rad) ||
+          ConstrainedByData((*laser_std_)(1), o.prior_plane_tilt_rad) ||
+          ConstrainedByData((*laser_std_)(2), o.prior_plane_offset_m)) {
         constrained->push_back("laser_plane");
       }
-      if (shrunk(mount_std_->head<3>().maxCoeff(),
-                 o.prior_mount_rotation_rad) ||
-          shrunk(mount_std_->head<3>().minCoeff(),
-                 o.prior_mount_rotation_rad)) {
+      if (ConstrainedByData(mount_std_->head<3>().maxCoeff(),
+                            o.prior_mount_rotation_rad) ||
+          ConstrainedByData(mount_std_->head<3>().minCoeff(),
+                            o.prior_mount_rotation_rad)) {
         constrained->push_back("camera_mount");
       }
       const char* ground_names[3] = {"ground_bias.body_height",
@@ -1106,7 +1108,7 @@ class StripeSmoother {
                                        o.prior_ground_angle_rad,
                                        o.prior_ground_angle_rad};
       for (int i = 0; i < 3; ++i) {
-        if (shrunk((*ground_std_)(i), ground_priors[i])) {
+        if (ConstrainedByData((*ground_std_)(i), ground_priors[i])) {
           constrained->push_back(ground_names[i]);
         }
       }
@@ -1227,7 +1229,9 @@ class StripeSmoother {
         char text[32];
         std::snprintf(text, sizeof(text), "%.6g", (*odometry_std_)(i));
         sigma[i] = std::strtod(text, nullptr);
-        if (sigma[i] < 0.5 * prior[i]) by_data.push_back(kOdometryNames[i]);
+        if (ConstrainedByData(sigma[i], prior[i])) {
+          by_data.push_back(kOdometryNames[i]);
+        }
       }
       report["calibration"]["odometry_std"] = OdometryReport(sigma);
       report["calibration"]["odometry_constrained_by_data"] = by_data;

@@ -83,11 +83,11 @@ struct HallwayScene {
            plane.normal * plane.normal.dot(Eigen::Vector3d::UnitZ()))
               .normalized();
       const Eigen::Vector3d side = plane.normal.cross(forward);
+      const Eigen::Vector3d e_base = r * emitter + o;
       for (int c = 0; c < kColumns; ++c) {
         const double fan = DegreesToRadians(-30.0 + 60.0 * c / (kColumns - 1));
         const Eigen::Vector3d u =
             std::cos(fan) * forward + std::sin(fan) * side;
-        const Eigen::Vector3d e_base = r * emitter + o;
         const Eigen::Vector3d u_base = r * u;
         double s = 3.0;  // out of range beyond
         bool floor = false;
@@ -197,10 +197,7 @@ TEST(FindFloorHits, FindsTheFloorAndDrawsNoMoreRoundsOnceFound) {
   ASSERT_GT(floor_hits, kFrames * kFloor / 2);
   FloorHitSearchOptions options;
   options.ransac_rounds = 1;
-  // A prior 1.5 degrees and 3 mm off: its own inliers do not count.
-  LaserPlaned prior = plane;
-  prior.normal = (plane.normal + Eigen::Vector3d(0.0, 0.0, 0.026)).normalized();
-  prior.d += 0.003;
+  const LaserPlaned prior = PriorOff(plane);
   const FloorHitSearch one =
       FindFloorHits(geometry, observations, zero, zero, prior, options);
   ASSERT_TRUE(one.found);
@@ -215,7 +212,7 @@ TEST(FindFloorHits, FindsTheFloorAndDrawsNoMoreRoundsOnceFound) {
               recovered);
   EXPECT_GE(recovered, 0.95 * floor_hits);
   EXPECT_LE(one.inliers, 1.05 * floor_hits);
-  EXPECT_LT(std::acos(std::min(1.0, one.plane.normal.dot(plane.normal))),
+  EXPECT_LT(AngleBetween(one.plane.normal, plane.normal),
             DegreesToRadians(0.1));
   EXPECT_NEAR(one.plane.d, plane.d, 0.0005);
   options.ransac_rounds = 4;

@@ -332,12 +332,11 @@ struct BodyLaserRun {
 
 BodyLaserRun SmoothBodyLaserRun(const std::string& name,
                                 double joint_noise_radians,
-                                const StripeSmoothingOptions& smoothing,
-                                uint64_t seed = 31) {
+                                const StripeSmoothingOptions& smoothing) {
   const std::string folder = testing::TemporaryFolder(name) + "/run";
   SimulationOptions options;
   options.scene = "loop";
-  options.seed = seed;
+  options.seed = 31;
   options.frames = 300;
   options.laser_frame = "body";
   options.joint_noise_radians = joint_noise_radians;
