@@ -24,6 +24,7 @@ add_library(stripeslam_frontend STATIC
   stripe/stripe_detector.cc
   stripe/stripe_scan.cc
   util/progress.cc
+  util/significant_digits.cc
 )
 target_link_libraries(stripeslam_frontend PUBLIC
   Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp ZLIB::ZLIB BZip2::BZip2

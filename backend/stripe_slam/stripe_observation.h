@@ -21,7 +21,8 @@ struct StripeObservation {
   bool use_fixed_point = false;
   Eigen::Vector3d fixed_point_in_base = Eigen::Vector3d::Zero();
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();  // xy in base
-  int keyframe = 0;  // the joint problem's pose block
+  double height_variance = 0;  // z in base, from the pixel noise [m^2]
+  int keyframe = 0;            // the joint problem's pose block
   int frame = 0;
   double pan_radians = 0;
   bool floor_hit = false;

@@ -60,7 +60,9 @@ struct StripeSmoothingOptions {
   double normal_radius_m = 0.06;         // neighbourhood for a local wall line
   double min_pan_separation_rad = 0.15;  // same-submap pairs need this much
   double model_sigma_m = 0.003;  // floor of every point residual's sigma
-  double floor_sigma_m = 0.002;  // floor-hit height sigma
+  // Floor-hit height sigma beside the pixel noise carried to the height
+  // (added in quadrature): the floor's unevenness and the model's error.
+  double floor_sigma_m = 0.002;
   // In the joint rounds a point this close to the floor (at the current
   // calibration) is a floor hit; wall points just above the floor fall
   // inside too, always on the high side.

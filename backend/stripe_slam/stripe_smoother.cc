@@ -16,6 +16,7 @@
 #include "frontend/range/triangulation_range_model.h"
 #include "frontend/stripe/stripe_detector.h"
 #include "frontend/util/progress.h"
+#include "frontend/util/significant_digits.h"
 
 #include <ceres/ceres.h>
 #include <ceres/normal_prior.h>
@@ -24,12 +25,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <memory>
 #include <sys/resource.h>
+#include <tuple>
 
 namespace stripeslam {
 namespace {
@@ -43,6 +43,30 @@ constexpr const char* kOdometryNames[kOdometrySize] = {
     "heading_drift_rad_per_m",
     "yaw_gain_correction",
     "lateral_drift_m_per_m"};
+
+// The calibration problem's entries in covariance order: laser delta,
+// mount, ground bias, odometry block.
+constexpr int kCalibrationSize =
+    kLaserDeltaSize + kMountSize + kGroundBiasSize + kOdometrySize;
+constexpr const char* kCalibrationNames[kCalibrationSize] = {
+    "laser_plane.tilt_a",
+    "laser_plane.tilt_b",
+    "laser_plane.d",
+    "camera_mount.roll",
+    "camera_mount.pitch",
+    "camera_mount.yaw",
+    "camera_mount.x",
+    "camera_mount.y",
+    "camera_mount.z",
+    "ground_bias.body_height",
+    "ground_bias.body_pitch",
+    "ground_bias.body_roll",
+    "odometry_scale",
+    "heading_drift_rad_per_m",
+    "yaw_gain_correction",
+    "lateral_drift_m_per_m"};
+// Above this |correlation| report.json lists a pair as tied by the data.
+constexpr double kStrongCorrelation = 0.8;
 
 double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -279,6 +303,7 @@ class StripeSmoother {
         obs.ray_in_cam = m.ray_in_cam;
         obs.ground = frame.ground;
         obs.covariance = m.covariance;
+        obs.height_variance = m.height_variance;
         obs.floor_hit = m.floor_hit;
         obs.frame = frame_index;
         obs.pan_radians = frame.pan_radians;
@@ -938,8 +963,12 @@ class StripeSmoother {
       if (!floor[i]) continue;
       const LinearizedPoint* p = linearized(static_cast<int>(i));
       if (p == nullptr) continue;
-      const double sigma = options_.floor_sigma_m *
-                           inflation(floor_hits_in_frame, static_cast<int>(i));
+      // The pixel's noise in height (growing with range, like a wall
+      // point's) beside the floor's own unevenness, floor_sigma_m.
+      const double sigma =
+          std::sqrt(options_.floor_sigma_m * options_.floor_sigma_m +
+                    observations_[i].height_variance) *
+          inflation(floor_hits_in_frame, static_cast<int>(i));
       problem->AddResidualBlock(
           FloorHitResidual::Create(p, sigma), loss, laser, mount, ground);
     }
@@ -1037,21 +1066,64 @@ class StripeSmoother {
     // a bad free. The priors keep the Jacobian full rank.
     covariance_options.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks = {
-        {laser, laser}, {mount, mount}, {ground, ground}, {odometry, odometry}};
+    // Every block pair, so the correlations between blocks are known too:
+    // the body pitch bias and the camera's nod turn the camera alike at
+    // the head's centre pan, and only the pan sweep tells them apart.
+    const std::array<const double*, 4> block = {laser, mount, ground, odometry};
+    const std::array<int, 4> size = {
+        kLaserDeltaSize, kMountSize, kGroundBiasSize, kOdometrySize};
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (size_t i = 0; i < block.size(); ++i) {
+      for (size_t j = i; j < block.size(); ++j) {
+        blocks.emplace_back(block[i], block[j]);
+      }
+    }
     if (!covariance.Compute(blocks, &problem)) return;
-    Eigen::Matrix3d laser_cov, ground_cov;
-    Eigen::Matrix<double, 6, 6> mount_cov;
-    Eigen::Matrix<double, kOdometrySize, kOdometrySize, Eigen::RowMajor>
-        odometry_cov;
-    covariance.GetCovarianceBlock(laser, laser, laser_cov.data());
-    covariance.GetCovarianceBlock(mount, mount, mount_cov.data());
-    covariance.GetCovarianceBlock(ground, ground, ground_cov.data());
-    covariance.GetCovarianceBlock(odometry, odometry, odometry_cov.data());
-    laser_std_ = laser_cov.diagonal().cwiseMax(0).cwiseSqrt();
-    mount_std_ = mount_cov.diagonal().cwiseMax(0).cwiseSqrt();
-    ground_std_ = ground_cov.diagonal().cwiseMax(0).cwiseSqrt();
-    odometry_std_ = odometry_cov.diagonal().cwiseMax(0).cwiseSqrt();
+    Eigen::Matrix<double, kCalibrationSize, kCalibrationSize> full;
+    for (size_t i = 0, row = 0; i < block.size(); row += size[i], ++i) {
+      for (size_t j = i, col = row; j < block.size(); col += size[j], ++j) {
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
+            c(size[i], size[j]);
+        covariance.GetCovarianceBlock(block[i], block[j], c.data());
+        full.block(row, col, size[i], size[j]) = c;
+        full.block(col, row, size[j], size[i]) = c.transpose();
+      }
+    }
+    const Eigen::Matrix<double, kCalibrationSize, 1> sigma =
+        full.diagonal().cwiseMax(0).cwiseSqrt();
+    laser_std_ = sigma.segment<kLaserDeltaSize>(0);
+    mount_std_ = sigma.segment<kMountSize>(kLaserDeltaSize);
+    ground_std_ = sigma.segment<kGroundBiasSize>(kLaserDeltaSize + kMountSize);
+    odometry_std_ = sigma.tail<kOdometrySize>();
+    calibration_covariance_ = full;
+  }
+
+  // The pairs of calibration entries whose estimates the data ties
+  // together (|correlation| >= kStrongCorrelation), strongest first: the
+  // data fixes their combination, and each alone only as well as the
+  // other's prior. Entries held constant (zero variance) are left out.
+  nlohmann::json StrongCorrelations() const {
+    nlohmann::json pairs = nlohmann::json::array();
+    if (!calibration_covariance_) return pairs;
+    const auto& c = *calibration_covariance_;
+    std::vector<std::tuple<double, int, int>> strong;
+    for (int i = 0; i < kCalibrationSize; ++i) {
+      for (int j = i + 1; j < kCalibrationSize; ++j) {
+        const double scale = std::sqrt(c(i, i) * c(j, j));
+        if (!(scale > 0)) continue;
+        const double rho = RoundToSignificant(c(i, j) / scale, 3);
+        if (std::abs(rho) >= kStrongCorrelation) strong.emplace_back(rho, i, j);
+      }
+    }
+    std::stable_sort(strong.begin(), strong.end(), [](auto& x, auto& y) {
+      return std::abs(std::get<0>(x)) > std::abs(std::get<0>(y));
+    });
+    for (const auto& [rho, i, j] : strong) {
+      pairs.push_back({{"a", kCalibrationNames[i]},
+                       {"b", kCalibrationNames[j]},
+                       {"correlation", rho}});
+    }
+    return pairs;
   }
 
   CalibrationValues ValuesOf(const Variables& v) const {
@@ -1226,15 +1298,14 @@ class StripeSmoother {
       for (int i = 0; i < kOdometrySize; ++i) {
         // Six significant digits: the sparse QR's last digits vary from run
         // to run (as in calibration.yaml, which keeps twelve).
-        char text[32];
-        std::snprintf(text, sizeof(text), "%.6g", (*odometry_std_)(i));
-        sigma[i] = std::strtod(text, nullptr);
+        sigma[i] = RoundToSignificant((*odometry_std_)(i), 6);
         if (ConstrainedByData(sigma[i], prior[i])) {
           by_data.push_back(kOdometryNames[i]);
         }
       }
       report["calibration"]["odometry_std"] = OdometryReport(sigma);
       report["calibration"]["odometry_constrained_by_data"] = by_data;
+      report["calibration"]["strongly_correlated"] = StrongCorrelations();
     }
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
@@ -1289,6 +1360,8 @@ class StripeSmoother {
   std::optional<Eigen::Vector3d> laser_std_, ground_std_;
   std::optional<Eigen::Matrix<double, 6, 1>> mount_std_;
   std::optional<Eigen::Matrix<double, kOdometrySize, 1>> odometry_std_;
+  std::optional<Eigen::Matrix<double, kCalibrationSize, kCalibrationSize>>
+      calibration_covariance_;  // the covariance, laser to odometry
 
   int bad_frames_ = 0;
   std::vector<std::string> bad_frame_reasons_;

@@ -1,22 +1,20 @@
 #include "frontend/io/calibration_file.h"
 
 #include "frontend/io/input_error.h"
+#include "frontend/util/significant_digits.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
 namespace stripeslam {
 namespace {
 
-std::string Number(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof(buffer), "%.12g", value);
-  return buffer;
-}
+// Twelve significant digits: micrometres and microradians with room to
+// spare, and a file that reads back to the same plane.
+std::string Number(double value) { return SignificantText(value, 12); }
 
 std::string List(const std::vector<double>& values) {
   std::string text = "[";

@@ -21,6 +21,9 @@ struct RangeMeasurement {
   double z_in_base = 0;  // height over the floor, metres
   // Covariance of xy_in_base [m^2], propagated from the pixel noise.
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+  // Variance of z_in_base [m^2] from the pixel noise (0 where the model
+  // gives no height): a floor hit's height error grows with its range.
+  double height_variance = 0;
   // The stripe lies on the floor: free-space evidence, not an obstacle.
   bool floor_hit = false;
 };

@@ -42,9 +42,9 @@ bool TriangulationRangeModel::Measure(
   if (!PointOfRay(joints, reported_ground, *ray, &point)) return false;
   if (point.head<2>().norm() > options_.max_range_m) return false;
 
-  // d(xy)/d(u, v) by central differences: two more rays per axis, cheap
+  // d(xyz)/d(u, v) by central differences: two more rays per axis, cheap
   // beside the detector, and exact enough for a covariance.
-  Eigen::Matrix2d jacobian;
+  Eigen::Matrix<double, 3, 2> jacobian;
   const double step_px = 0.05;
   for (int axis = 0; axis < 2; ++axis) {
     Eigen::Vector2d offset = Eigen::Vector2d::Zero();
@@ -57,7 +57,7 @@ bool TriangulationRangeModel::Measure(
         !PointOfRay(joints, reported_ground, *ray_minus, &minus)) {
       return false;  // at the edge of the plane: not a usable point
     }
-    jacobian.col(axis) = (plus - minus).head<2>() / (2 * step_px);
+    jacobian.col(axis) = (plus - minus) / (2 * step_px);
   }
   const Eigen::Vector2d pixel_variance(
       options_.sigma_u_px * options_.sigma_u_px,
@@ -65,10 +65,12 @@ bool TriangulationRangeModel::Measure(
   measurement->ray_in_cam = *ray;
   measurement->xy_in_base = point.head<2>();
   measurement->z_in_base = point.z();
-  measurement->covariance =
-      jacobian * pixel_variance.asDiagonal() * jacobian.transpose() +
-      Eigen::Matrix2d::Identity() * options_.sigma_floor_m *
-          options_.sigma_floor_m;
+  const Eigen::Matrix3d covariance =
+      jacobian * pixel_variance.asDiagonal() * jacobian.transpose();
+  measurement->covariance = covariance.topLeftCorner<2, 2>() +
+                            Eigen::Matrix2d::Identity() *
+                                options_.sigma_floor_m * options_.sigma_floor_m;
+  measurement->height_variance = covariance(2, 2);
   measurement->floor_hit =
       std::abs(point.z()) < options_.floor_hit_max_height_m;
   return true;

@@ -19,6 +19,7 @@ bool FillPoint(const RangeModel& model,
   point->xy_in_base = measurement.xy_in_base;
   point->z_in_base = measurement.z_in_base;
   point->covariance = measurement.covariance;
+  point->height_variance = measurement.height_variance;
   point->floor_hit = measurement.floor_hit;
   return true;
 }

@@ -28,6 +28,7 @@ struct StripeScan {
     Eigen::Vector2d xy_in_base = Eigen::Vector2d::Zero();
     double z_in_base = 0;
     Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+    double height_variance = 0;  // RangeMeasurement::height_variance
     bool floor_hit = false;
   };
   std::vector<Point> points;

@@ -3,7 +3,7 @@ stripeslam_add_test(NAME geometry_test
        geometry/pinhole_camera_test.cc geometry/laser_plane_test.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME util_test
-  SRCS util/median_test.cc
+  SRCS util/median_test.cc util/significant_digits_test.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME recorded_run_test
   SRCS io/recorded_run_test.cc io/csv_reader_test.cc

@@ -273,6 +273,24 @@ TEST(StripeSmoother, PlaneOffsetSigmaIncludesTheRunsScale) {
     }
     EXPECT_EQ(listed, sigma < 0.5 * prior) << name << " sigma " << sigma;
   }
+  // Floor hits fix the plane's offset relative to the camera's height over
+  // the floor, so the two are tied (a higher body-height bias means a
+  // lower camera and a smaller offset); the list keeps the strong pairs,
+  // strongest first.
+  const nlohmann::json& pairs = odometry["strongly_correlated"];
+  std::printf("strongly correlated: %s\n", pairs.dump().c_str());
+  bool offset_and_height = false;
+  double previous = 1;
+  for (const auto& pair : pairs) {
+    const double rho = pair["correlation"];
+    EXPECT_GE(std::abs(rho), 0.8);
+    EXPECT_LE(std::abs(rho), previous);
+    EXPECT_NE(pair["a"], pair["b"]);
+    previous = std::abs(rho);
+    offset_and_height |= pair["a"] == "laser_plane.d" &&
+                         pair["b"] == "ground_bias.body_height" && rho < 0;
+  }
+  EXPECT_TRUE(offset_and_height);
 }
 
 // The range limit holds at the refined calibration, not the nominal one.

@@ -103,6 +103,48 @@ TEST(TriangulationRangeModel, RecoversWallPointsWithGrowingCovariance) {
   EXPECT_GT(checked, 3);
 }
 
+// The height's variance is the pixel noise carried to z: what a floor
+// hit's residual weighs, so it must grow with range as the xy one does.
+TEST(TriangulationRangeModel, HeightVarianceIsThePixelNoiseInHeight) {
+  const RecordedRun run = testing::MakeSampleRun(2);
+  const RangeModelOptions options;
+  const auto model = MakeRangeModel("triangulation", run, nullptr, options);
+  const auto* triangulation =
+      dynamic_cast<const TriangulationRangeModel*>(model.get());
+  ASSERT_NE(triangulation, nullptr);
+  const PinholeCamera& camera = model->camera();
+  const auto height_at = [&](const Eigen::Vector2d& pixel) {
+    Eigen::Vector3d point(0, 0, std::nan(""));
+    const auto ray = camera.PixelRay(pixel);
+    if (ray) triangulation->PointOfRay(kJoints, kGround, *ray, &point);
+    return point.z();
+  };
+  double previous = 0;
+  int checked = 0;
+  for (double v = camera.height - 5; v > 0; v -= 8) {
+    const Eigen::Vector2d pixel(104, v);
+    RangeMeasurement m;
+    if (!model->Measure(kJoints, kGround, pixel, &m)) continue;
+    const double step = 0.01;
+    const double dz_du = (height_at(pixel + Eigen::Vector2d(step, 0)) -
+                          height_at(pixel - Eigen::Vector2d(step, 0))) /
+                         (2 * step);
+    const double dz_dv = (height_at(pixel + Eigen::Vector2d(0, step)) -
+                          height_at(pixel - Eigen::Vector2d(0, step))) /
+                         (2 * step);
+    const double expected = std::pow(options.sigma_u_px * dz_du, 2) +
+                            std::pow(options.sigma_v_px * dz_dv, 2);
+    EXPECT_NEAR(m.height_variance, expected, 1e-3 * expected + 1e-15) << v;
+    EXPECT_GT(m.height_variance, 0);
+    if (checked > 0 && m.xy_in_base.norm() > 0.3) {
+      EXPECT_GT(m.height_variance, previous * 0.999);
+    }
+    previous = m.height_variance;
+    ++checked;
+  }
+  EXPECT_GT(checked, 3);
+}
+
 TEST(TriangulationRangeModel, FloorHitsAreClassified) {
   RecordedRun run = testing::MakeSampleRun(2);
   const Rigid3d base_from_cam = BaseFromCam(run);
