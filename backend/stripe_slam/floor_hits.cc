@@ -188,6 +188,7 @@ FloorHitSearch FindFloorHits(const StripeGeometry& geometry,
   for (int round = 0;
        round == 0 || (round < rounds && !enough(best.indices.size()));
        ++round) {
+    search.rounds = round + 1;
     for (int iteration = 0; iteration < options.ransac_iterations;
          ++iteration) {
       const int a = uniform(0, search.candidates);

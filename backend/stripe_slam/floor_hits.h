@@ -56,6 +56,7 @@ struct FloorHitSearch {
   int candidates = 0;
   int inliers = 0;
   double rms_m = 0;
+  int rounds = 0;  // rounds of ransac_iterations draws made
 };
 
 // Finds the stripe points that lie on the floor without knowing any pose or

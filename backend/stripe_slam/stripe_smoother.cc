@@ -443,6 +443,7 @@ class StripeSmoother {
                       search_options);
     floor_search_candidates_ = search.candidates;
     floor_search_inliers_ = search.inliers;
+    floor_search_rounds_ = search.rounds;
     if (!search.found) return;
     floor_plane_found_ = true;
     floor_ = search.floor_hit;
@@ -1309,7 +1310,8 @@ class StripeSmoother {
     }
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
-                              {"inliers", floor_search_inliers_}};
+                              {"inliers", floor_search_inliers_},
+                              {"rounds", floor_search_rounds_}};
     report["joint_smoothing_seconds"] = joint_smoothing_;
     report["ground_smoothing_seconds"] = ground_smoothing_;
     report["incremental_pass"] = incremental_pass_;
@@ -1349,6 +1351,7 @@ class StripeSmoother {
   // The odometry block the joint rounds estimated (reported).
   std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
   int floor_search_candidates_ = 0, floor_search_inliers_ = 0;
+  int floor_search_rounds_ = 0;
   nlohmann::json slam_report_;
   std::vector<FrameGroup> submaps_;    // stage 1
   std::vector<FrameGroup> keyframes_;  // the joint rounds' poses

@@ -218,10 +218,19 @@ TEST(FindFloorHits, FindsTheFloorAndDrawsNoMoreRoundsOnceFound) {
   options.ransac_rounds = 4;
   const FloorHitSearch more =
       FindFloorHits(geometry, observations, zero, zero, prior, options);
+  EXPECT_EQ(one.rounds, 1);
+  EXPECT_EQ(more.rounds, 1);
   EXPECT_EQ(more.inliers, one.inliers);
   EXPECT_EQ(more.floor_hit, one.floor_hit);
   EXPECT_EQ(more.plane.normal, one.plane.normal);
   EXPECT_EQ(more.plane.d, one.plane.d);
+  // Where no plane is ever enough (more inliers than candidates), every
+  // round is drawn, and none found.
+  options.min_inlier_fraction = 1.01;
+  const FloorHitSearch none =
+      FindFloorHits(geometry, observations, zero, zero, prior, options);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.rounds, 4);
 }
 
 // A shallow laser (seed 101's) in a hallway, the body pitched 0.6 degrees
