@@ -1116,9 +1116,10 @@ class StripeSmoother {
         if (std::abs(rho) >= kStrongCorrelation) strong.emplace_back(rho, i, j);
       }
     }
-    std::stable_sort(strong.begin(), strong.end(), [](auto& x, auto& y) {
-      return std::abs(std::get<0>(x)) > std::abs(std::get<0>(y));
-    });
+    std::stable_sort(
+        strong.begin(), strong.end(), [](const auto& x, const auto& y) {
+          return std::abs(std::get<0>(x)) > std::abs(std::get<0>(y));
+        });
     for (const auto& [rho, i, j] : strong) {
       pairs.push_back({{"a", kCalibrationNames[i]},
                        {"b", kCalibrationNames[j]},
