@@ -146,6 +146,35 @@ bool ConstrainedByData(double posterior_sigma, double prior_sigma) {
   return posterior_sigma < 0.5 * prior_sigma;
 }
 
+// The pairs of calibration entries whose estimates the data ties
+// together (|correlation| >= kStrongCorrelation) in `covariance`,
+// strongest first: the data fixes their combination, and each alone only
+// as well as the other's prior. Entries held constant (zero variance) are
+// left out.
+nlohmann::json StrongCorrelations(
+    const Eigen::Matrix<double, kCalibrationSize, kCalibrationSize>& c) {
+  nlohmann::json pairs = nlohmann::json::array();
+  std::vector<std::tuple<double, int, int>> strong;
+  for (int i = 0; i < kCalibrationSize; ++i) {
+    for (int j = i + 1; j < kCalibrationSize; ++j) {
+      const double scale = std::sqrt(c(i, i) * c(j, j));
+      if (!(scale > 0)) continue;
+      const double rho = RoundToSignificant(c(i, j) / scale, 3);
+      if (std::abs(rho) >= kStrongCorrelation) strong.emplace_back(rho, i, j);
+    }
+  }
+  std::stable_sort(
+      strong.begin(), strong.end(), [](const auto& x, const auto& y) {
+        return std::abs(std::get<0>(x)) > std::abs(std::get<0>(y));
+      });
+  for (const auto& [rho, i, j] : strong) {
+    pairs.push_back({{"a", kCalibrationNames[i]},
+                     {"b", kCalibrationNames[j]},
+                     {"correlation", rho}});
+  }
+  return pairs;
+}
+
 class StripeSmoother {
  public:
   StripeSmoother(const std::string& folder,
@@ -1096,36 +1125,7 @@ class StripeSmoother {
     mount_std_ = sigma.segment<kMountSize>(kLaserDeltaSize);
     ground_std_ = sigma.segment<kGroundBiasSize>(kLaserDeltaSize + kMountSize);
     odometry_std_ = sigma.tail<kOdometrySize>();
-    calibration_covariance_ = full;
-  }
-
-  // The pairs of calibration entries whose estimates the data ties
-  // together (|correlation| >= kStrongCorrelation), strongest first: the
-  // data fixes their combination, and each alone only as well as the
-  // other's prior. Entries held constant (zero variance) are left out.
-  nlohmann::json StrongCorrelations() const {
-    nlohmann::json pairs = nlohmann::json::array();
-    if (!calibration_covariance_) return pairs;
-    const auto& c = *calibration_covariance_;
-    std::vector<std::tuple<double, int, int>> strong;
-    for (int i = 0; i < kCalibrationSize; ++i) {
-      for (int j = i + 1; j < kCalibrationSize; ++j) {
-        const double scale = std::sqrt(c(i, i) * c(j, j));
-        if (!(scale > 0)) continue;
-        const double rho = RoundToSignificant(c(i, j) / scale, 3);
-        if (std::abs(rho) >= kStrongCorrelation) strong.emplace_back(rho, i, j);
-      }
-    }
-    std::stable_sort(
-        strong.begin(), strong.end(), [](const auto& x, const auto& y) {
-          return std::abs(std::get<0>(x)) > std::abs(std::get<0>(y));
-        });
-    for (const auto& [rho, i, j] : strong) {
-      pairs.push_back({{"a", kCalibrationNames[i]},
-                       {"b", kCalibrationNames[j]},
-                       {"correlation", rho}});
-    }
-    return pairs;
+    strongly_correlated_ = StrongCorrelations(full);
   }
 
   CalibrationValues ValuesOf(const Variables& v) const {
@@ -1307,7 +1307,7 @@ class StripeSmoother {
       }
       report["calibration"]["odometry_std"] = OdometryReport(sigma);
       report["calibration"]["odometry_constrained_by_data"] = by_data;
-      report["calibration"]["strongly_correlated"] = StrongCorrelations();
+      report["calibration"]["strongly_correlated"] = strongly_correlated_;
     }
     report["submap_slam"] = slam_report_;
     report["floor_search"] = {{"candidates", floor_search_candidates_},
@@ -1364,8 +1364,7 @@ class StripeSmoother {
   std::optional<Eigen::Vector3d> laser_std_, ground_std_;
   std::optional<Eigen::Matrix<double, 6, 1>> mount_std_;
   std::optional<Eigen::Matrix<double, kOdometrySize, 1>> odometry_std_;
-  std::optional<Eigen::Matrix<double, kCalibrationSize, kCalibrationSize>>
-      calibration_covariance_;  // the covariance, laser to odometry
+  nlohmann::json strongly_correlated_ = nlohmann::json::array();
 
   int bad_frames_ = 0;
   std::vector<std::string> bad_frame_reasons_;
