@@ -26,6 +26,9 @@ struct StripeObservation {
   int frame = 0;
   double pan_radians = 0;
   bool floor_hit = false;
+  // A tracked floor feature, not a stripe point: its ray meets the floor
+  // (FloorPointInBase) instead of the laser plane.
+  bool floor_feature = false;
 };
 
 // The observation's point in `base` under the calibration parameters.
@@ -39,6 +42,15 @@ bool ObservationPointInBase(const StripeGeometry& geometry,
   if (obs.use_fixed_point) {
     *point_in_base = obs.fixed_point_in_base.cast<T>();
     return true;
+  }
+  if (obs.floor_feature) {
+    return FloorPointInBase(geometry,
+                            obs.ray_in_cam,
+                            obs.joints,
+                            obs.ground,
+                            mount,
+                            ground_bias,
+                            point_in_base);
   }
   return StripePointInBase(geometry,
                            obs.ray_in_cam,

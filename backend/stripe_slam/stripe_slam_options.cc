@@ -58,6 +58,8 @@ const std::map<std::string, Field>& Fields() {
       {"min_pan_separation_rad", MakeField(&O::min_pan_separation_rad)},
       {"model_sigma_m", MakeField(&O::model_sigma_m)},
       {"floor_sigma_m", MakeField(&O::floor_sigma_m)},
+      {"floor_features", MakeField(&O::floor_features)},
+      {"floor_feature_sigma_rad", MakeField(&O::floor_feature_sigma_rad)},
       {"floor_height_m", MakeField(&O::floor_height_m)},
       {"floor_wall_margin_columns", MakeField(&O::floor_wall_margin_columns)},
       {"robust_scale", MakeField(&O::robust_scale)},
@@ -156,6 +158,12 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
                      "stripe_slam: column_stride and submap_seconds must be "
                      "positive, keyframe_seconds >= 0 (0: a pose per frame), "
                      "em_iterations >= 0 (0: submap SLAM only)");
+  }
+  if (options.floor_features < 0 || !(options.floor_feature_sigma_rad > 0)) {
+    throw InputError(path,
+                     0,
+                     "stripe_slam: floor_features must be >= 0 (0: off) and "
+                     "floor_feature_sigma_rad positive");
   }
   return options;
 }

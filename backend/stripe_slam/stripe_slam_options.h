@@ -70,6 +70,14 @@ struct StripeSmoothingOptions {
   // Floor hits this many detected columns or fewer from a point above the
   // map's floor band (1.5 cm) in their frame are dropped (floor_hits.h).
   int floor_wall_margin_columns = 8;
+  // Floor texture tracked from each frame to the next (floor_features.h):
+  // up to this many features a frame pair enter the joint rounds as
+  // point-to-point pairs on the floor, a metric measurement of the walk
+  // where the walls along the way give none; 0 turns it off. Their sigma
+  // is an angle at the camera (pixel noise plus the ground attitude's),
+  // carried to the floor.
+  int floor_features = 0;
+  double floor_feature_sigma_rad = 0.004;
   double robust_scale = 2.0;  // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 

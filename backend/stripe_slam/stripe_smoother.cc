@@ -12,6 +12,7 @@
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
 #include "frontend/io/time_series_smoothing.h"
+#include "frontend/odometry/floor_features.h"
 #include "frontend/odometry/odometry_motion_model.h"
 #include "frontend/range/triangulation_range_model.h"
 #include "frontend/stripe/stripe_detector.h"
@@ -28,6 +29,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sys/resource.h>
 #include <tuple>
 
@@ -81,6 +83,8 @@ struct FrameRecord {
   int submap = -1;    // stage 1
   int keyframe = -1;  // joint rounds
   std::vector<int> observations;
+  int run_frame = 0;         // index in the run's frames
+  cv::Mat tracking_channel;  // floor features only, until tracked
 };
 
 // Frames of one stretch of time, placed relative to their middle (anchor)
@@ -240,6 +244,7 @@ class StripeSmoother {
     InitializeVariables();
     start = Clock::now();
     FindFloorHitsFirst();
+    TrackFloorFeatures();
     PlaceKeyframesInSubmaps(SubmapSlam());
     stage_seconds_["submap_slam"] = SecondsSince(start);
     start = Clock::now();
@@ -348,12 +353,112 @@ class StripeSmoother {
         observations_.push_back(obs);
         ++detected_points_;
       }
+      frame.run_frame = static_cast<int>(i);
+      if (options_.floor_features > 0) {
+        // Kept until the floor search has placed the stripe
+        // (TrackFloorFeatures).
+        frame.tracking_channel =
+            TrackingChannel(*image, detector_options.color.bgr_channel);
+      }
       frames_.push_back(std::move(frame));
     }
     progress.Finish();
     // The frames vector no longer moves: point observations at its joints.
     for (StripeObservation& obs : observations_) {
       obs.joints = frames_[obs.frame].joints.data();
+    }
+  }
+
+  // Floor texture tracked from every frame to the next (run-consecutive)
+  // once the floor search has said which stripe points are floor: the
+  // stripe's walls are masked (ClearFloorRows at the current calibration),
+  // the cameras guessed at it and the motion model's step. Each
+  // correspondence becomes two floor-feature observations, a then b, in
+  // floor_features_. The frames' tracking channels are released.
+  void TrackFloorFeatures() {
+    if (options_.floor_features <= 0) return;
+    FloorFeatureOptions floor_options;
+    floor_options.max_features = 2 * options_.floor_features;
+    const FloorFeatureTracker tracker(run_.camera.camera, floor_options);
+    Progress progress("floor features", frames_.size());
+    for (size_t b = 1; b < frames_.size(); ++b) {
+      progress.Update(b + 1);
+      if (frames_[b].run_frame == frames_[b - 1].run_frame + 1) {
+        TrackFloor(tracker, static_cast<int>(b) - 1, static_cast<int>(b));
+      }
+      frames_[b - 1].tracking_channel.release();
+    }
+    if (!frames_.empty()) frames_.back().tracking_channel.release();
+    progress.Finish();
+    for (StripeObservation& obs : floor_features_) {
+      obs.joints = frames_[obs.frame].joints.data();
+      obs.anchor_from_frame = anchor_from_frame_[obs.frame];
+      obs.keyframe = frames_[obs.frame].keyframe;
+    }
+  }
+
+  void TrackFloor(const FloorFeatureTracker& tracker, int a, int b) {
+    const FrameRecord& fa = frames_[a];
+    const FrameRecord& fb = frames_[b];
+    const SE2d step =
+        motion_->MotionBetween(fa.timestamp_ns, fb.timestamp_ns).mean;
+    const Rigid3d base_a_from_base_b(
+        AxisAngleRotation(Eigen::Vector3d(0, 0, 1), step.theta),
+        Eigen::Vector3d(step.x, step.y, 0));
+    const auto base_from_camera = [&](const FrameRecord& f) {
+      return BaseFromCamera<double>(geometry_.chain,
+                                    f.joints.data(),
+                                    f.ground,
+                                    variables_.mount.data(),
+                                    variables_.ground.data());
+    };
+    const Rigid3d camera_a = base_from_camera(fa);
+    std::vector<StripePixelPoint> stripe;
+    for (int o : fa.observations) {
+      StripePixelPoint q;
+      if (!ObservationPointInBase(geometry_,
+                                  observations_[o],
+                                  variables_.laser.data(),
+                                  variables_.mount.data(),
+                                  variables_.ground.data(),
+                                  &q.point_in_floor)) {
+        continue;
+      }
+      q.pixel = run_.camera.camera.Project(
+          Eigen::Vector3d(camera_a.inverse() * q.point_in_floor));
+      q.on_floor = floor_[o];
+      stripe.push_back(q);
+    }
+    const std::vector<FloorCorrespondence> found =
+        tracker.Track(fa.tracking_channel,
+                      fb.tracking_channel,
+                      camera_a,
+                      base_a_from_base_b * base_from_camera(fb),
+                      ClearFloorRows(run_.camera.camera, camera_a, stripe));
+    const int n = std::min<int>(found.size(), options_.floor_features);
+    if (n == 0) return;
+    ++floor_feature_pairs_;
+    for (int k = 0; k < n; ++k) {
+      // Every n-th of the found, quality first: spread over the region.
+      const FloorCorrespondence& c = found[k * found.size() / n];
+      Eigen::Vector3d p;
+      if (!RayOnFloor(camera_a, c.ray_a, &p)) continue;
+      // The angle's error carried to the floor: along the view it grows
+      // with distance^2 / height.
+      const double distance = (p - camera_a.translation).norm();
+      const double sigma = options_.floor_feature_sigma_rad * distance *
+                           distance / camera_a.translation.z();
+      for (int f : {a, b}) {
+        StripeObservation obs;
+        obs.floor_feature = true;
+        obs.ray_in_cam = f == a ? c.ray_a : c.ray_b;
+        obs.ground = frames_[f].ground;
+        obs.frame = f;
+        obs.pan_radians = frames_[f].pan_radians;
+        floor_features_.push_back(obs);
+      }
+      floor_feature_sigma_m_.push_back(sigma);
+      floor_features_in_pair_.push_back(n);
     }
   }
 
@@ -824,6 +929,8 @@ class StripeSmoother {
         &round->point_loss,
         problem,
         frame_counts_once);
+    AddFloorFeatureResiduals(
+        end, &round->point_loss, problem, frame_counts_once);
     AddPriors(problem);
   }
 
@@ -928,7 +1035,6 @@ class StripeSmoother {
     double* laser = variables_.laser.data();
     double* mount = variables_.mount.data();
     double* ground = variables_.ground.data();
-    double* odometry = variables_.odometry.data();
     // Every point the residuals use, linearized at the current calibration
     // (the problem's residuals point into linearized_ until the next call).
     StripeCalibrationState around;
@@ -965,29 +1071,14 @@ class StripeSmoother {
       const LinearizedPoint* lb = linearized(a.b);
       if (la == nullptr || lb == nullptr) continue;
       const double pair_sigma = a.sigma_m * inflation(pairs_in_frame, a.a);
-      const int keyframe_a = observations_[a.a].keyframe;
-      const int keyframe_b = observations_[a.b].keyframe;
-      double* pose_a = variables_.poses[keyframe_a].data();
-      if (keyframe_a == keyframe_b) {
-        problem->AddResidualBlock(SameKeyframePointToLineResidual::Create(
-                                      la, lb, a.normal, pair_sigma),
-                                  loss,
-                                  pose_a,
-                                  laser,
-                                  mount,
-                                  ground,
-                                  odometry);
-      } else {
-        problem->AddResidualBlock(
-            PointToLineResidual::Create(la, lb, a.normal, pair_sigma),
-            loss,
-            pose_a,
-            variables_.poses[keyframe_b].data(),
-            laser,
-            mount,
-            ground,
-            odometry);
-      }
+      AddPointPair(la,
+                   lb,
+                   observations_[a.a].keyframe,
+                   observations_[a.b].keyframe,
+                   a.normal,
+                   pair_sigma,
+                   loss,
+                   problem);
     }
     for (size_t i = 0; i < floor.size(); ++i) {
       if (!floor[i]) continue;
@@ -1001,6 +1092,84 @@ class StripeSmoother {
           inflation(floor_hits_in_frame, static_cast<int>(i));
       problem->AddResidualBlock(
           FloorHitResidual::Create(p, sigma), loss, laser, mount, ground);
+    }
+  }
+
+  // Each floor feature's two sightings must be one point on the floor:
+  // point-to-point in world (two point-to-line residuals, x and y), for
+  // the pairs whose keyframes are all below `end`. The floor point moves
+  // with the mount and the ground bias, so they are differentiated like a
+  // stripe point's (LinearizedPoint); `frame_counts_once` counts a pair's
+  // features as one (they share its ground0 readings).
+  void AddFloorFeatureResiduals(int end,
+                                ceres::LossFunction* loss,
+                                ceres::Problem* problem,
+                                bool frame_counts_once) {
+    if (floor_features_.empty()) return;
+    StripeCalibrationState around;
+    around.laser_delta = variables_.laser;
+    around.mount = variables_.mount;
+    around.ground_bias = variables_.ground;
+    floor_linearized_.resize(floor_features_.size());
+    for (size_t i = 0; i < floor_features_.size(); ++i) {
+      floor_linearized_[i] =
+          LinearizePoint(geometry_, floor_features_[i], around);
+    }
+    for (size_t k = 0; 2 * k + 1 < floor_features_.size(); ++k) {
+      const LinearizedPoint& a = floor_linearized_[2 * k];
+      const LinearizedPoint& b = floor_linearized_[2 * k + 1];
+      if (!a.valid || !b.valid) continue;
+      const int keyframe_a = floor_features_[2 * k].keyframe;
+      const int keyframe_b = floor_features_[2 * k + 1].keyframe;
+      if (std::max(keyframe_a, keyframe_b) >= end) continue;
+      const double sigma =
+          floor_feature_sigma_m_[k] *
+          (frame_counts_once
+               ? std::sqrt(static_cast<double>(floor_features_in_pair_[k]))
+               : 1.0);
+      for (const Eigen::Vector2d& normal :
+           {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
+        AddPointPair(
+            &a, &b, keyframe_a, keyframe_b, normal, sigma, loss, problem);
+      }
+    }
+  }
+
+  // One point-to-line residual between linearized points a and b of
+  // keyframes keyframe_a and keyframe_b (one pose block when they are the
+  // same keyframe: Ceres forbids passing a block twice).
+  void AddPointPair(const LinearizedPoint* a,
+                    const LinearizedPoint* b,
+                    int keyframe_a,
+                    int keyframe_b,
+                    const Eigen::Vector2d& normal,
+                    double sigma,
+                    ceres::LossFunction* loss,
+                    ceres::Problem* problem) {
+    double* pose_a = variables_.poses[keyframe_a].data();
+    double* laser = variables_.laser.data();
+    double* mount = variables_.mount.data();
+    double* ground = variables_.ground.data();
+    double* odometry = variables_.odometry.data();
+    if (keyframe_a == keyframe_b) {
+      problem->AddResidualBlock(
+          SameKeyframePointToLineResidual::Create(a, b, normal, sigma),
+          loss,
+          pose_a,
+          laser,
+          mount,
+          ground,
+          odometry);
+    } else {
+      problem->AddResidualBlock(
+          PointToLineResidual::Create(a, b, normal, sigma),
+          loss,
+          pose_a,
+          variables_.poses[keyframe_b].data(),
+          laser,
+          mount,
+          ground,
+          odometry);
     }
   }
 
@@ -1310,6 +1479,9 @@ class StripeSmoother {
       report["calibration"]["strongly_correlated"] = strongly_correlated_;
     }
     report["submap_slam"] = slam_report_;
+    report["floor_features"] = {
+        {"frame_pairs", floor_feature_pairs_},
+        {"features", static_cast<int>(floor_feature_sigma_m_.size())}};
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_},
                               {"rounds", floor_search_rounds_}};
@@ -1352,6 +1524,13 @@ class StripeSmoother {
   // The odometry block the joint rounds estimated (reported).
   std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
   int floor_search_candidates_ = 0, floor_search_inliers_ = 0;
+  // Floor features (TrackFloor): sightings a, b of each in turn; per
+  // feature its sigma on the floor and how many its pair has.
+  std::vector<StripeObservation> floor_features_;
+  std::vector<double> floor_feature_sigma_m_;
+  std::vector<int> floor_features_in_pair_;
+  std::vector<LinearizedPoint> floor_linearized_;
+  int floor_feature_pairs_ = 0;
   int floor_search_rounds_ = 0;
   nlohmann::json slam_report_;
   std::vector<FrameGroup> submaps_;    // stage 1

@@ -100,4 +100,28 @@ bool StripePointInBase(const StripeGeometry& g,
   return true;
 }
 
+// A floor feature (tracked floor texture, frontend/odometry/floor_features.h):
+// the camera ray of its pixel meets the floor, z = 0 of `base`, with the
+// same mount correction and ground bias as a stripe point. Returns false
+// when the ray points at or above the horizon.
+template <typename T>
+bool FloorPointInBase(const StripeGeometry& g,
+                      const Eigen::Vector3d& ray_in_cam,
+                      const double* joint_values,
+                      const BodyAttitude<double>& reported_ground,
+                      const T* mount,
+                      const T* ground_bias,
+                      Eigen::Matrix<T, 3, 1>* point_in_base) {
+  using std::isfinite;
+  const Rigid3<T> base_from_cam = BaseFromCamera(
+      g.chain, joint_values, reported_ground, mount, ground_bias);
+  const Eigen::Matrix<T, 3, 1> direction =
+      base_from_cam.rotation * ray_in_cam.cast<T>();
+  if (!(direction(2) < T(-1e-6))) return false;
+  const T t = -base_from_cam.translation(2) / direction(2);
+  if (!(t > T(0)) || !isfinite(t)) return false;
+  *point_in_base = base_from_cam.translation + direction * t;
+  return true;
+}
+
 }  // namespace stripeslam

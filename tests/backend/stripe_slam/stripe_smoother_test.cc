@@ -97,6 +97,26 @@ TEST(StripeSmoother, SmoothsAShortSimulatedRunOneRowPerFrame) {
   EXPECT_LT(scale, 1 + bound);
 }
 
+// Floor features are opt-in: off, the report counts none; on, the frames'
+// floor texture enters the joint rounds and the run still smooths.
+TEST(StripeSmoother, FloorFeaturesEnterTheJointRoundsWhenAsked) {
+  const std::string folder =
+      SimulatedRun("smoother-floorfeat", "hallway", 404, 60);
+  StripeSmoothingOptions smoothing;
+  smoothing.em_iterations = 1;
+  smoothing.loop_closure = false;
+  const SmoothingResult off = SmoothRecordedRun(folder, smoothing);
+  EXPECT_EQ(off.report["floor_features"]["features"], 0);
+  smoothing.floor_features = 10;
+  const SmoothingResult on = SmoothRecordedRun(folder, smoothing);
+  const int pairs = on.report["floor_features"]["frame_pairs"];
+  const int features = on.report["floor_features"]["features"];
+  EXPECT_GT(pairs, 10);
+  EXPECT_LE(features, 10 * pairs);
+  EXPECT_GE(features, 4 * pairs);
+  EXPECT_EQ(on.trajectory.size(), off.trajectory.size());
+}
+
 // The joint rounds must straighten odometry, not bend it: on a hallway the
 // walls fix the heading and the side-to-side position, so the drift per
 // metre must drop and the ATE must not grow. (Before keyframes got their
