@@ -13,7 +13,7 @@ endmacro()
 
 stripeslam_require(Eigen3 libeigen3-dev NO_MODULE)
 stripeslam_require(Ceres libceres-dev)
-stripeslam_require(OpenCV libopencv-dev COMPONENTS core imgproc imgcodecs calib3d video)
+stripeslam_require(OpenCV libopencv-dev COMPONENTS core imgproc imgcodecs calib3d)
 stripeslam_require(yaml-cpp libyaml-cpp-dev)
 stripeslam_require(CLI11 libcli11-dev)
 stripeslam_require(nlohmann_json nlohmann-json3-dev)

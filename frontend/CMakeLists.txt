@@ -14,6 +14,7 @@ add_library(stripeslam_frontend STATIC
   io/unit_checks.cc
   io/time_series_smoothing.cc
   odometry/floor_features.cc
+  odometry/lucas_kanade.cc
   odometry/motion_model.cc
   odometry/odometry_motion_model.cc
   odometry/walk_motion_model.cc

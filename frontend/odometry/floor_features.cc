@@ -1,7 +1,8 @@
 #include "frontend/odometry/floor_features.h"
 
+#include "frontend/odometry/lucas_kanade.h"
+
 #include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -162,7 +163,7 @@ std::vector<FloorCorrespondence> FloorFeatureTracker::Track(
 
   // Where each lands at the guess: the floor point seen from camera b.
   const Rigid3d camera_b_from_floor = floor_from_camera_b.inverse();
-  std::vector<cv::Point2f> from, guess;
+  std::vector<Eigen::Vector2d> from, guess;
   for (const cv::Point2f& c : corners) {
     const auto ray = camera_.PixelRay(Eigen::Vector2d(c.x, c.y));
     Eigen::Vector3d p;
@@ -175,48 +176,27 @@ std::vector<FloorCorrespondence> FloorFeatureTracker::Track(
         pixel.y() > height - 1 - o.border_px) {
       continue;
     }
-    from.push_back(c);
-    guess.emplace_back(static_cast<float>(pixel.x()),
-                       static_cast<float>(pixel.y()));
+    from.emplace_back(c.x, c.y);
+    guess.push_back(pixel);
   }
   if (static_cast<int>(from.size()) < o.min_inliers) return {};
-  const cv::Size window(o.window_px, o.window_px);
-  const cv::TermCriteria stop(
-      cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
-  std::vector<cv::Point2f> to = guess, back = from;
-  std::vector<uint8_t> status, status_back;
-  std::vector<float> error;
-  cv::calcOpticalFlowPyrLK(image_a,
-                           image_b,
-                           from,
-                           to,
-                           status,
-                           error,
-                           window,
-                           o.pyramid_levels,
-                           stop,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
-  cv::calcOpticalFlowPyrLK(image_b,
-                           image_a,
-                           to,
-                           back,
-                           status_back,
-                           error,
-                           window,
-                           o.pyramid_levels,
-                           stop,
-                           cv::OPTFLOW_USE_INITIAL_FLOW);
+  LucasKanadeOptions lk;
+  lk.window_px = o.window_px;
+  lk.pyramid_levels = o.pyramid_levels;
+  std::vector<Eigen::Vector2d> to = guess, back = from;
+  std::vector<bool> status, status_back;
+  TrackLucasKanade(image_a, image_b, from, &to, &status, lk);
+  TrackLucasKanade(image_b, image_a, to, &back, &status_back, lk);
 
   std::vector<FloorCorrespondence> tracked;
   std::vector<Eigen::Vector2d> floor_a, floor_b;
   const double max_fb2 = o.max_forward_backward_px * o.max_forward_backward_px;
   for (size_t i = 0; i < from.size(); ++i) {
     if (!status[i] || !status_back[i]) continue;
-    const double dx = back[i].x - from[i].x, dy = back[i].y - from[i].y;
-    if (dx * dx + dy * dy > max_fb2) continue;
+    if ((back[i] - from[i]).squaredNorm() > max_fb2) continue;
     FloorCorrespondence c;
-    c.pixel_a = Eigen::Vector2d(from[i].x, from[i].y);
-    c.pixel_b = Eigen::Vector2d(to[i].x, to[i].y);
+    c.pixel_a = from[i];
+    c.pixel_b = to[i];
     const auto ray_a = camera_.PixelRay(c.pixel_a);
     const auto ray_b = camera_.PixelRay(c.pixel_b);
     Eigen::Vector3d pa, pb;

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,15 @@ TEST(FloorFeatureTracker, TracksTheFloorToTheSamePoint) {
   for (const std::string scene : {"hallway", "rooms"}) {
     const PairStats stats = TrackRun(scene, Eigen::Vector3d::Zero());
     SCOPED_TRACE(scene);
+    std::printf(
+        "%s: %d of %d pairs, %d features, RMS %.2f mm, %.3f mm "
+        "along the walk\n",
+        scene.c_str(),
+        stats.tracked_pairs,
+        stats.pairs,
+        stats.features,
+        1e3 * stats.Rms(),
+        1e3 * stats.MeanAlongWalk());
     EXPECT_GE(stats.tracked_pairs, 0.5 * stats.pairs);
     EXPECT_GE(stats.features, 4 * stats.pairs);
     // A pixel at 0.6 m spans about 5 mm of floor along the view.
