@@ -9,8 +9,8 @@ namespace stripeslam {
 namespace {
 
 struct Level {
-  cv::Mat image;       // CV_32F
-  cv::Mat dx, dy;      // CV_32F gradients (image a only)
+  cv::Mat image;   // CV_32F
+  cv::Mat dx, dy;  // CV_32F gradients (image a only)
 };
 
 // Each level padded by `pad` replicated pixels on every side, so that
@@ -36,7 +36,8 @@ std::vector<Level> Pyramid(const cv::Mat& image,
   return pyramid;
 }
 
-// Bilinear sample; the caller keeps (x, y) within [0, cols - 1) x [0, rows - 1).
+// Bilinear sample; the caller keeps (x, y) within [0, cols - 1) x [0, rows -
+// 1).
 float Sample(const cv::Mat& m, double x, double y) {
   const int x0 = static_cast<int>(std::floor(x));
   const int y0 = static_cast<int>(std::floor(y));
@@ -126,7 +127,8 @@ void TrackLucasKanade(const cv::Mat& image_a,
         k = 0;
         for (int y = -half; y <= half; ++y) {
           for (int x = -half; x <= half; ++x, ++k) {
-            const double e = Sample(b[l].image, q.x() + x, q.y() + y) - templ[k];
+            const double e =
+                Sample(b[l].image, q.x() + x, q.y() + y) - templ[k];
             mismatch += e * Eigen::Vector2d(gx[k], gy[k]);
           }
         }

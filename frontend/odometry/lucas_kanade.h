@@ -11,7 +11,7 @@ namespace stripeslam {
 // project does not link OpenCV's video module, which pulls in its DNN
 // module and with it a dynamic-TLS pattern LeakSanitizer crashes on).
 struct LucasKanadeOptions {
-  int window_px = 11;  // odd: the window is centred on the point
+  int window_px = 11;      // odd: the window is centred on the point
   int pyramid_levels = 2;  // levels below full resolution
   int max_iterations = 30;
   double epsilon_px = 0.01;  // stop when a step is this small
