@@ -390,10 +390,12 @@ class StripeSmoother {
     }
     if (!frames_.empty()) frames_.back().tracking_channel.release();
     progress.Finish();
-    for (StripeObservation& obs : floor_features_) {
-      obs.joints = frames_[obs.frame].joints.data();
-      obs.anchor_from_frame = anchor_from_frame_[obs.frame];
-      obs.keyframe = frames_[obs.frame].keyframe;
+    for (FloorFeature& feature : floor_features_) {
+      for (StripeObservation* obs : {&feature.a, &feature.b}) {
+        obs->joints = frames_[obs->frame].joints.data();
+        obs->anchor_from_frame = anchor_from_frame_[obs->frame];
+        obs->keyframe = frames_[obs->frame].keyframe;
+      }
     }
   }
 
@@ -413,6 +415,7 @@ class StripeSmoother {
                                     variables_.ground.data());
     };
     const Rigid3d camera_a = base_from_camera(fa);
+    const Rigid3d camera_a_from_base = camera_a.inverse();
     std::vector<StripePixelPoint> stripe;
     for (int o : fa.observations) {
       StripePixelPoint q;
@@ -425,7 +428,7 @@ class StripeSmoother {
         continue;
       }
       q.pixel = run_.camera.camera.Project(
-          Eigen::Vector3d(camera_a.inverse() * q.point_in_floor));
+          Eigen::Vector3d(camera_a_from_base * q.point_in_floor));
       q.on_floor = floor_[o];
       stripe.push_back(q);
     }
@@ -448,17 +451,17 @@ class StripeSmoother {
       const double distance = (p - camera_a.translation).norm();
       const double sigma = options_.floor_feature_sigma_rad * distance *
                            distance / camera_a.translation.z();
-      for (int f : {a, b}) {
+      const auto sighting = [&](int f, const Eigen::Vector3d& ray) {
         StripeObservation obs;
         obs.floor_feature = true;
-        obs.ray_in_cam = f == a ? c.ray_a : c.ray_b;
+        obs.ray_in_cam = ray;
         obs.ground = frames_[f].ground;
         obs.frame = f;
         obs.pan_radians = frames_[f].pan_radians;
-        floor_features_.push_back(obs);
-      }
-      floor_feature_sigma_m_.push_back(sigma);
-      floor_features_in_pair_.push_back(n);
+        return obs;
+      };
+      floor_features_.push_back(
+          {sighting(a, c.ray_a), sighting(b, c.ray_b), sigma, n});
     }
   }
 
@@ -1112,25 +1115,29 @@ class StripeSmoother {
     around.ground_bias = variables_.ground;
     floor_linearized_.resize(floor_features_.size());
     for (size_t i = 0; i < floor_features_.size(); ++i) {
-      floor_linearized_[i] =
-          LinearizePoint(geometry_, floor_features_[i], around);
-    }
-    for (size_t k = 0; 2 * k + 1 < floor_features_.size(); ++k) {
-      const LinearizedPoint& a = floor_linearized_[2 * k];
-      const LinearizedPoint& b = floor_linearized_[2 * k + 1];
-      if (!a.valid || !b.valid) continue;
-      const int keyframe_a = floor_features_[2 * k].keyframe;
-      const int keyframe_b = floor_features_[2 * k + 1].keyframe;
+      const FloorFeature& feature = floor_features_[i];
+      LinearizedPointPair& linearized = floor_linearized_[i];
+      linearized.a = LinearizePoint(geometry_, feature.a, around);
+      linearized.b = LinearizePoint(geometry_, feature.b, around);
+      if (!linearized.a.valid || !linearized.b.valid) continue;
+      const int keyframe_a = feature.a.keyframe;
+      const int keyframe_b = feature.b.keyframe;
       if (std::max(keyframe_a, keyframe_b) >= end) continue;
       const double sigma =
-          floor_feature_sigma_m_[k] *
+          feature.sigma_m *
           (frame_counts_once
-               ? std::sqrt(static_cast<double>(floor_features_in_pair_[k]))
+               ? std::sqrt(static_cast<double>(feature.in_frame_pair))
                : 1.0);
       for (const Eigen::Vector2d& normal :
            {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
-        AddPointPair(
-            &a, &b, keyframe_a, keyframe_b, normal, sigma, loss, problem);
+        AddPointPair(&linearized.a,
+                     &linearized.b,
+                     keyframe_a,
+                     keyframe_b,
+                     normal,
+                     sigma,
+                     loss,
+                     problem);
       }
     }
   }
@@ -1481,7 +1488,7 @@ class StripeSmoother {
     report["submap_slam"] = slam_report_;
     report["floor_features"] = {
         {"frame_pairs", floor_feature_pairs_},
-        {"features", static_cast<int>(floor_feature_sigma_m_.size())}};
+        {"features", static_cast<int>(floor_features_.size())}};
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_},
                               {"rounds", floor_search_rounds_}};
@@ -1524,12 +1531,18 @@ class StripeSmoother {
   // The odometry block the joint rounds estimated (reported).
   std::array<double, kOdometrySize> joint_odometry_{1.0, 0.0, 0.0, 0.0};
   int floor_search_candidates_ = 0, floor_search_inliers_ = 0;
-  // Floor features (TrackFloor): sightings a, b of each in turn; per
-  // feature its sigma on the floor and how many its pair has.
-  std::vector<StripeObservation> floor_features_;
-  std::vector<double> floor_feature_sigma_m_;
-  std::vector<int> floor_features_in_pair_;
-  std::vector<LinearizedPoint> floor_linearized_;
+  // Floor features (TrackFloor), frame pair by frame pair.
+  struct FloorFeature {
+    StripeObservation a, b;  // its sightings in the two frames
+    double sigma_m = 0;      // on the floor
+    // Features of its frame pair: they share the frames' ground0 readings.
+    int in_frame_pair = 1;
+  };
+  struct LinearizedPointPair {
+    LinearizedPoint a, b;
+  };
+  std::vector<FloorFeature> floor_features_;
+  std::vector<LinearizedPointPair> floor_linearized_;  // per feature, a round
   int floor_feature_pairs_ = 0;
   int floor_search_rounds_ = 0;
   nlohmann::json slam_report_;

@@ -49,17 +49,6 @@ Motion2 FitMotion(const std::vector<Eigen::Vector2d>& a,
 
 }  // namespace
 
-bool RayOnFloor(const Rigid3d& floor_from_camera,
-                const Eigen::Vector3d& ray_in_camera,
-                Eigen::Vector3d* point_in_floor) {
-  const Eigen::Vector3d direction = floor_from_camera.rotation * ray_in_camera;
-  const double height = floor_from_camera.translation.z();
-  if (!(direction.z() < -1e-6) || !(height > 0)) return false;
-  const double t = -height / direction.z();
-  *point_in_floor = floor_from_camera.translation + t * direction;
-  return true;
-}
-
 cv::Mat TrackingChannel(const cv::Mat& image, int laser_bgr_channel) {
   cv::Mat channel = image;
   if (image.channels() > 1) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "frontend/geometry/pinhole_camera.h"
+#include "frontend/geometry/ray_on_floor.h"
 #include "frontend/geometry/rigid3.h"
 
 #include <Eigen/Core>
@@ -59,12 +60,6 @@ struct FloorCorrespondence {
   Eigen::Vector3d ray_a = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d ray_b = Eigen::Vector3d::UnitZ();
 };
-
-// Where a unit ray from a camera at floor_from_camera meets the floor
-// (z = 0 of the floor frame); false if it points at or above the horizon.
-bool RayOnFloor(const Rigid3d& floor_from_camera,
-                const Eigen::Vector3d& ray_in_camera,
-                Eigen::Vector3d* point_in_floor);
 
 class FloorFeatureTracker {
  public:

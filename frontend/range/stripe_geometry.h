@@ -2,6 +2,7 @@
 
 #include "frontend/geometry/kinematic_chain.h"
 #include "frontend/geometry/laser_plane.h"
+#include "frontend/geometry/ray_on_floor.h"
 #include "frontend/geometry/rigid3.h"
 
 #include <Eigen/Core>
@@ -112,16 +113,11 @@ bool FloorPointInBase(const StripeGeometry& g,
                       const T* mount,
                       const T* ground_bias,
                       Eigen::Matrix<T, 3, 1>* point_in_base) {
-  using std::isfinite;
-  const Rigid3<T> base_from_cam = BaseFromCamera(
-      g.chain, joint_values, reported_ground, mount, ground_bias);
-  const Eigen::Matrix<T, 3, 1> direction =
-      base_from_cam.rotation * ray_in_cam.cast<T>();
-  if (!(direction(2) < T(-1e-6))) return false;
-  const T t = -base_from_cam.translation(2) / direction(2);
-  if (!(t > T(0)) || !isfinite(t)) return false;
-  *point_in_base = base_from_cam.translation + direction * t;
-  return true;
+  return RayOnFloor(
+      BaseFromCamera(
+          g.chain, joint_values, reported_ground, mount, ground_bias),
+      Eigen::Matrix<T, 3, 1>(ray_in_cam.cast<T>()),
+      point_in_base);
 }
 
 }  // namespace stripeslam
