@@ -17,7 +17,9 @@ add_library(stripeslam_frontend STATIC
   odometry/lucas_kanade.cc
   odometry/motion_model.cc
   odometry/odometry_motion_model.cc
+  odometry/planar_consensus.cc
   odometry/walk_motion_model.cc
+  odometry/wall_features.cc
   range/disparity_range_model.cc
   range/horizon.cc
   range/range_model.cc

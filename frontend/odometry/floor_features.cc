@@ -1,53 +1,15 @@
 #include "frontend/odometry/floor_features.h"
 
 #include "frontend/odometry/lucas_kanade.h"
+#include "frontend/odometry/planar_consensus.h"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 
 namespace stripeslam {
-namespace {
-
-// The rigid motion of the floor plane (2D) taking points b onto points a,
-// least squares (Kabsch in 2D).
-struct Motion2 {
-  Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
-  Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-  Eigen::Vector2d operator*(const Eigen::Vector2d& p) const {
-    return rotation * p + translation;
-  }
-};
-
-Motion2 FitMotion(const std::vector<Eigen::Vector2d>& a,
-                  const std::vector<Eigen::Vector2d>& b,
-                  const std::vector<int>& use) {
-  Eigen::Vector2d mean_a = Eigen::Vector2d::Zero();
-  Eigen::Vector2d mean_b = Eigen::Vector2d::Zero();
-  for (int i : use) {
-    mean_a += a[i];
-    mean_b += b[i];
-  }
-  mean_a /= static_cast<double>(use.size());
-  mean_b /= static_cast<double>(use.size());
-  double s_cos = 0, s_sin = 0;
-  for (int i : use) {
-    const Eigen::Vector2d pa = a[i] - mean_a, pb = b[i] - mean_b;
-    s_cos += pb.dot(pa);
-    s_sin += pb.x() * pa.y() - pb.y() * pa.x();
-  }
-  const double angle = std::atan2(s_sin, s_cos);
-  Motion2 m;
-  m.rotation << std::cos(angle), -std::sin(angle), std::sin(angle),
-      std::cos(angle);
-  m.translation = mean_a - m.rotation * mean_b;
-  return m;
-}
-
-}  // namespace
 
 cv::Mat TrackingChannel(const cv::Mat& image, int laser_bgr_channel) {
   cv::Mat channel = image;
@@ -172,17 +134,20 @@ std::vector<FloorCorrespondence> FloorFeatureTracker::Track(
   LucasKanadeOptions lk;
   lk.window_px = o.window_px;
   lk.pyramid_levels = o.pyramid_levels;
-  std::vector<Eigen::Vector2d> to = guess, back = from;
-  std::vector<bool> status, status_back;
-  TrackLucasKanade(image_a, image_b, from, &to, &status, lk);
-  TrackLucasKanade(image_b, image_a, to, &back, &status_back, lk);
+  std::vector<Eigen::Vector2d> to = guess;
+  std::vector<bool> kept_tracking;
+  TrackForwardBackward(image_a,
+                       image_b,
+                       from,
+                       &to,
+                       &kept_tracking,
+                       o.max_forward_backward_px,
+                       lk);
 
   std::vector<FloorCorrespondence> tracked;
   std::vector<Eigen::Vector2d> floor_a, floor_b;
-  const double max_fb2 = o.max_forward_backward_px * o.max_forward_backward_px;
   for (size_t i = 0; i < from.size(); ++i) {
-    if (!status[i] || !status_back[i]) continue;
-    if ((back[i] - from[i]).squaredNorm() > max_fb2) continue;
+    if (!kept_tracking[i]) continue;
     FloorCorrespondence c;
     c.pixel_a = from[i];
     c.pixel_b = to[i];
@@ -202,30 +167,14 @@ std::vector<FloorCorrespondence> FloorFeatureTracker::Track(
   const int n = static_cast<int>(tracked.size());
   if (n < o.min_inliers) return {};
 
-  // RANSAC over pairs: the floor points agree on one rigid motion (the
-  // guess's error); a wall's texture taken for floor does not.
-  std::mt19937_64 rng(o.seed);
-  std::uniform_int_distribution<int> pick(0, n - 1);
-  const double max_e2 = o.max_disagreement_m * o.max_disagreement_m;
-  std::vector<int> best;
-  const auto inliers_of = [&](const Motion2& m) {
-    std::vector<int> in;
-    for (int i = 0; i < n; ++i) {
-      if ((m * floor_b[i] - floor_a[i]).squaredNorm() <= max_e2) {
-        in.push_back(i);
-      }
-    }
-    return in;
-  };
-  for (int round = 0; round < 60; ++round) {
-    const int i = pick(rng), j = pick(rng);
-    if (i == j || (floor_a[i] - floor_a[j]).norm() < 0.03) continue;
-    std::vector<int> in = inliers_of(FitMotion(floor_a, floor_b, {i, j}));
-    if (in.size() > best.size()) best = std::move(in);
-  }
-  if (static_cast<int>(best.size()) < o.min_inliers) return {};
-  best = inliers_of(FitMotion(floor_a, floor_b, best));
-  if (static_cast<int>(best.size()) < o.min_inliers) return {};
+  // The floor points agree on one rigid motion (the guess's error); a
+  // wall's texture taken for floor does not.
+  PlanarConsensusOptions consensus;
+  consensus.max_disagreement_m = o.max_disagreement_m;
+  consensus.seed = o.seed;
+  consensus.min_inliers = o.min_inliers;
+  const std::vector<int> best = PlanarConsensus(floor_a, floor_b, consensus);
+  if (best.empty()) return {};
   std::vector<FloorCorrespondence> kept;
   kept.reserve(best.size());
   for (int i : best) kept.push_back(tracked[i]);

@@ -144,4 +144,23 @@ void TrackLucasKanade(const cv::Mat& image_a,
   }
 }
 
+void TrackForwardBackward(const cv::Mat& image_a,
+                          const cv::Mat& image_b,
+                          const std::vector<Eigen::Vector2d>& from,
+                          std::vector<Eigen::Vector2d>* to,
+                          std::vector<bool>* kept,
+                          double max_forward_backward_px,
+                          const LucasKanadeOptions& options) {
+  std::vector<Eigen::Vector2d> back = from;
+  std::vector<bool> tracked, tracked_back;
+  TrackLucasKanade(image_a, image_b, from, to, &tracked, options);
+  TrackLucasKanade(image_b, image_a, *to, &back, &tracked_back, options);
+  const double max2 = max_forward_backward_px * max_forward_backward_px;
+  kept->assign(from.size(), false);
+  for (size_t i = 0; i < from.size(); ++i) {
+    (*kept)[i] = tracked[i] && tracked_back[i] &&
+                 (back[i] - from[i]).squaredNorm() <= max2;
+  }
+}
+
 }  // namespace stripeslam

@@ -31,4 +31,16 @@ void TrackLucasKanade(const cv::Mat& image_a,
                       std::vector<bool>* tracked,
                       const LucasKanadeOptions& options = {});
 
+// TrackLucasKanade from a to b and back again: (*kept)[i] is true where
+// the point was tracked both ways and came back within
+// max_forward_backward_px of where it started, the check that it followed
+// the texture and not a look-alike.
+void TrackForwardBackward(const cv::Mat& image_a,
+                          const cv::Mat& image_b,
+                          const std::vector<Eigen::Vector2d>& from,
+                          std::vector<Eigen::Vector2d>* to,
+                          std::vector<bool>* kept,
+                          double max_forward_backward_px,
+                          const LucasKanadeOptions& options = {});
+
 }  // namespace stripeslam

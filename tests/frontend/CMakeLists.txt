@@ -31,6 +31,7 @@ stripeslam_add_test(NAME motion_model_test
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME floor_features_test
   SRCS odometry/floor_features_test.cc odometry/lucas_kanade_test.cc
+       odometry/wall_features_test.cc
        ../support/sample_run.cc
   LINK_LIBS stripeslam_simulation stripeslam_frontend)
 stripeslam_add_test(NAME stripe_simulation_test
