@@ -60,6 +60,8 @@ const std::map<std::string, Field>& Fields() {
       {"floor_sigma_m", MakeField(&O::floor_sigma_m)},
       {"floor_features", MakeField(&O::floor_features)},
       {"floor_feature_sigma_rad", MakeField(&O::floor_feature_sigma_rad)},
+      {"wall_features", MakeField(&O::wall_features)},
+      {"wall_feature_sigma_m", MakeField(&O::wall_feature_sigma_m)},
       {"floor_height_m", MakeField(&O::floor_height_m)},
       {"floor_wall_margin_columns", MakeField(&O::floor_wall_margin_columns)},
       {"robust_scale", MakeField(&O::robust_scale)},
@@ -164,6 +166,12 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
                      0,
                      "stripe_slam: floor_features must be >= 0 (0: off) and "
                      "floor_feature_sigma_rad positive");
+  }
+  if (options.wall_features < 0 || !(options.wall_feature_sigma_m > 0)) {
+    throw InputError(path,
+                     0,
+                     "stripe_slam: wall_features must be >= 0 (0: off) and "
+                     "wall_feature_sigma_m positive");
   }
   return options;
 }

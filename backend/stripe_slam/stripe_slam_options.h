@@ -78,6 +78,14 @@ struct StripeSmoothingOptions {
   // carried to the floor.
   int floor_features = 0;
   double floor_feature_sigma_rad = 0.004;
+  // Wall texture tracked from each frame to the next (wall_features.h):
+  // up to this many features a frame pair, each placed on the wall its
+  // frame's stripe gives, enter the joint rounds as point-to-point pairs;
+  // 0 turns it off. The points are re-placed at each round's calibration
+  // and held within it. The sigma is per feature, and a frame pair's
+  // features count as one (they share its head-joint readings).
+  int wall_features = 0;
+  double wall_feature_sigma_m = 0.003;
   double robust_scale = 2.0;  // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 

@@ -14,6 +14,7 @@
 #include "frontend/io/time_series_smoothing.h"
 #include "frontend/odometry/floor_features.h"
 #include "frontend/odometry/odometry_motion_model.h"
+#include "frontend/odometry/wall_features.h"
 #include "frontend/range/triangulation_range_model.h"
 #include "frontend/stripe/stripe_detector.h"
 #include "frontend/util/progress.h"
@@ -28,10 +29,12 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sys/resource.h>
 #include <tuple>
+#include <utility>
 
 namespace stripeslam {
 namespace {
@@ -84,7 +87,7 @@ struct FrameRecord {
   int keyframe = -1;  // joint rounds
   std::vector<int> observations;
   int run_frame = 0;         // index in the run's frames
-  cv::Mat tracking_channel;  // floor features only, until tracked
+  cv::Mat tracking_channel;  // floor / wall features only, until tracked
 };
 
 // Frames of one stretch of time, placed relative to their middle (anchor)
@@ -125,6 +128,10 @@ struct RoundScope {
 // max_range_m at the nominal calibration; the limit itself is applied at
 // the current one.
 constexpr double kFrontEndRangeSlack = 2.0;
+
+// Stripe points this high over the floor (at the current calibration) or
+// higher are walls for the wall features: the map's floor band.
+constexpr double kWallFeatureMinHeightM = 0.03;
 
 // Readings (joints0, ground0) smoothed with one half window for every
 // column (>= 0; 0 keeps them) or, for "auto" (< 0), each column with its
@@ -178,6 +185,11 @@ nlohmann::json StrongCorrelations(
   }
   return pairs;
 }
+
+// Two sightings of one point (a floor or wall feature), linearized.
+struct LinearizedPointPair {
+  LinearizedPoint a, b;
+};
 
 class StripeSmoother {
  public:
@@ -244,7 +256,7 @@ class StripeSmoother {
     InitializeVariables();
     start = Clock::now();
     FindFloorHitsFirst();
-    TrackFloorFeatures();
+    TrackTexture();
     PlaceKeyframesInSubmaps(SubmapSlam());
     stage_seconds_["submap_slam"] = SecondsSince(start);
     start = Clock::now();
@@ -354,7 +366,7 @@ class StripeSmoother {
         ++detected_points_;
       }
       frame.run_frame = static_cast<int>(i);
-      if (options_.floor_features > 0) {
+      if (options_.floor_features > 0 || options_.wall_features > 0) {
         // Kept until the floor search has placed the stripe
         // (TrackFloorFeatures).
         frame.tracking_channel =
@@ -369,22 +381,29 @@ class StripeSmoother {
     }
   }
 
-  // Floor texture tracked from every frame to the next (run-consecutive)
-  // once the floor search has said which stripe points are floor: the
-  // stripe's walls are masked (ClearFloorRows at the current calibration),
-  // the cameras guessed at it and the motion model's step. Each
-  // correspondence becomes two floor-feature observations, a then b, in
-  // floor_features_. The frames' tracking channels are released.
-  void TrackFloorFeatures() {
-    if (options_.floor_features <= 0) return;
+  // Floor and wall texture tracked from every frame to the next
+  // (run-consecutive) once the floor search has said which stripe points
+  // are floor (TrackFloor, TrackWall). The frames' tracking channels are
+  // released.
+  void TrackTexture() {
+    if (options_.floor_features <= 0 && options_.wall_features <= 0) return;
     FloorFeatureOptions floor_options;
     floor_options.max_features = 2 * options_.floor_features;
-    const FloorFeatureTracker tracker(run_.camera.camera, floor_options);
-    Progress progress("floor features", frames_.size());
+    const FloorFeatureTracker floor_tracker(run_.camera.camera, floor_options);
+    WallFeatureOptions wall_options;
+    wall_options.max_features = 2 * options_.wall_features;
+    const WallFeatureTracker wall_tracker(run_.camera.camera, wall_options);
+    Progress progress("texture", frames_.size());
     for (size_t b = 1; b < frames_.size(); ++b) {
       progress.Update(b + 1);
       if (frames_[b].run_frame == frames_[b - 1].run_frame + 1) {
-        TrackFloor(tracker, static_cast<int>(b) - 1, static_cast<int>(b));
+        const int a = static_cast<int>(b) - 1;
+        if (options_.floor_features > 0) {
+          TrackFloor(floor_tracker, a, static_cast<int>(b));
+        }
+        if (options_.wall_features > 0) {
+          TrackWall(wall_tracker, a, static_cast<int>(b));
+        }
       }
       frames_[b - 1].tracking_channel.release();
     }
@@ -399,25 +418,31 @@ class StripeSmoother {
     }
   }
 
-  void TrackFloor(const FloorFeatureTracker& tracker, int a, int b) {
-    const FrameRecord& fa = frames_[a];
-    const FrameRecord& fb = frames_[b];
+  // base_from_cam0 of frame f at the current calibration.
+  Rigid3d CameraInBase(int f) const {
+    return BaseFromCamera<double>(geometry_.chain,
+                                  frames_[f].joints.data(),
+                                  frames_[f].ground,
+                                  variables_.mount.data(),
+                                  variables_.ground.data());
+  }
+
+  // The motion model's step from frame a to frame b, as the trackers'
+  // guess.
+  Rigid3d ModelStep(int a, int b) const {
     const SE2d step =
-        motion_->MotionBetween(fa.timestamp_ns, fb.timestamp_ns).mean;
-    const Rigid3d base_a_from_base_b(
-        AxisAngleRotation(Eigen::Vector3d(0, 0, 1), step.theta),
-        Eigen::Vector3d(step.x, step.y, 0));
-    const auto base_from_camera = [&](const FrameRecord& f) {
-      return BaseFromCamera<double>(geometry_.chain,
-                                    f.joints.data(),
-                                    f.ground,
-                                    variables_.mount.data(),
-                                    variables_.ground.data());
-    };
-    const Rigid3d camera_a = base_from_camera(fa);
-    const Rigid3d camera_a_from_base = camera_a.inverse();
+        motion_->MotionBetween(frames_[a].timestamp_ns, frames_[b].timestamp_ns)
+            .mean;
+    return Rigid3d(AxisAngleRotation(Eigen::Vector3d(0, 0, 1), step.theta),
+                   Eigen::Vector3d(step.x, step.y, 0));
+  }
+
+  // Frame f's stripe points at the current calibration, with the pixel
+  // each was detected at (the point re-projected).
+  std::vector<StripePixelPoint> StripePixels(int f) const {
+    const Rigid3d camera_from_base = CameraInBase(f).inverse();
     std::vector<StripePixelPoint> stripe;
-    for (int o : fa.observations) {
+    for (int o : frames_[f].observations) {
       StripePixelPoint q;
       if (!ObservationPointInBase(geometry_,
                                   observations_[o],
@@ -428,16 +453,40 @@ class StripeSmoother {
         continue;
       }
       q.pixel = run_.camera.camera.Project(
-          Eigen::Vector3d(camera_a_from_base * q.point_in_floor));
+          Eigen::Vector3d(camera_from_base * q.point_in_floor));
       q.on_floor = floor_[o];
       stripe.push_back(q);
     }
-    const std::vector<FloorCorrespondence> found =
-        tracker.Track(fa.tracking_channel,
-                      fb.tracking_channel,
-                      camera_a,
-                      base_a_from_base_b * base_from_camera(fb),
-                      ClearFloorRows(run_.camera.camera, camera_a, stripe));
+    return stripe;
+  }
+
+  // Frame f's stripe points on walls at the current calibration: not floor
+  // hits, and above the map's floor band.
+  std::vector<WallStripePoint> WallStripe(int f) const {
+    std::vector<WallStripePoint> walls;
+    for (const StripePixelPoint& q : StripePixels(f)) {
+      if (q.on_floor || q.point_in_floor.z() < kWallFeatureMinHeightM) {
+        continue;
+      }
+      walls.push_back({q.pixel, q.point_in_floor.head<2>()});
+    }
+    return walls;
+  }
+
+  // Floor texture from frame a to b: the stripe's walls masked
+  // (ClearFloorRows at the current calibration), the cameras guessed at it
+  // and the motion model's step. Each correspondence becomes a
+  // FloorFeature.
+  void TrackFloor(const FloorFeatureTracker& tracker, int a, int b) {
+    const FrameRecord& fa = frames_[a];
+    const FrameRecord& fb = frames_[b];
+    const Rigid3d camera_a = CameraInBase(a);
+    const std::vector<FloorCorrespondence> found = tracker.Track(
+        fa.tracking_channel,
+        fb.tracking_channel,
+        camera_a,
+        ModelStep(a, b) * CameraInBase(b),
+        ClearFloorRows(run_.camera.camera, camera_a, StripePixels(a)));
     const int n = std::min<int>(found.size(), options_.floor_features);
     if (n == 0) return;
     ++floor_feature_pairs_;
@@ -462,6 +511,111 @@ class StripeSmoother {
       };
       floor_features_.push_back(
           {sighting(a, c.ray_a), sighting(b, c.ray_b), sigma, n});
+    }
+  }
+
+  // Wall texture from frame a to b, each feature on the wall its frame's
+  // stripe gives at the current calibration; kept as rays and columns, so
+  // that every round places it again (WallFeaturePoint).
+  void TrackWall(const WallFeatureTracker& tracker, int a, int b) {
+    const std::vector<WallCorrespondence> found =
+        tracker.Track(frames_[a].tracking_channel,
+                      frames_[b].tracking_channel,
+                      CameraInBase(a),
+                      CameraInBase(b),
+                      ModelStep(a, b),
+                      WallStripe(a),
+                      WallStripe(b));
+    const int n = std::min<int>(found.size(), options_.wall_features);
+    if (n == 0) return;
+    ++wall_feature_pairs_;
+    for (int k = 0; k < n; ++k) {
+      // Every n-th of the found, quality first: spread over the walls.
+      const WallCorrespondence& c = found[k * found.size() / n];
+      WallFeature feature;
+      feature.frame_a = a;
+      feature.frame_b = b;
+      feature.ray_a = c.ray_a;
+      feature.ray_b = c.ray_b;
+      feature.column_a = c.pixel_a.x();
+      feature.column_b = c.pixel_b.x();
+      feature.in_frame_pair = n;
+      wall_features_.push_back(feature);
+    }
+  }
+
+  // A wall feature's sighting in frame f (ray, image column) at the
+  // current calibration, as a fixed point of `base` for one round.
+  bool WallFeaturePoint(int f,
+                        const Eigen::Vector3d& ray,
+                        double column,
+                        const std::vector<WallStripePoint>& walls,
+                        StripeObservation* obs) const {
+    WallPlane wall;
+    Eigen::Vector3d point;
+    if (!WallAt(walls, column, WallFeatureOptions(), &wall) ||
+        !RayOnWall(CameraInBase(f), ray, wall, &point)) {
+      return false;
+    }
+    obs->use_fixed_point = true;
+    obs->fixed_point_in_base = point;
+    obs->frame = f;
+    obs->keyframe = frames_[f].keyframe;
+    obs->anchor_from_frame = anchor_from_frame_[f];
+    obs->joints = frames_[f].joints.data();
+    obs->ground = frames_[f].ground;
+    obs->pan_radians = frames_[f].pan_radians;
+    return true;
+  }
+
+  // Each wall feature's two sightings must be one point: point-to-point
+  // (x and y) for the pairs whose keyframes are all below `end`, sigma
+  // wall_feature_sigma_m times sqrt(features of its frame pair). Placed
+  // at the current calibration and held in the round: the walk along the
+  // walls at the current range scale.
+  void AddWallFeatureResiduals(int end,
+                               ceres::LossFunction* loss,
+                               ceres::Problem* problem) {
+    if (wall_features_.empty()) return;
+    std::map<int, std::vector<WallStripePoint>> walls;
+    const auto walls_of = [&](int f) -> const std::vector<WallStripePoint>& {
+      auto it = walls.find(f);
+      if (it == walls.end()) it = walls.emplace(f, WallStripe(f)).first;
+      return it->second;
+    };
+    wall_observations_.assign(wall_features_.size(), {});
+    wall_linearized_.assign(wall_features_.size(), {});
+    StripeCalibrationState around;
+    around.laser_delta = variables_.laser;
+    around.mount = variables_.mount;
+    around.ground_bias = variables_.ground;
+    for (size_t i = 0; i < wall_features_.size(); ++i) {
+      const WallFeature& feature = wall_features_[i];
+      const int keyframe_a = frames_[feature.frame_a].keyframe;
+      const int keyframe_b = frames_[feature.frame_b].keyframe;
+      if (std::max(keyframe_a, keyframe_b) >= end) continue;
+      std::pair<StripeObservation, StripeObservation>& obs =
+          wall_observations_[i];
+      if (!WallFeaturePoint(feature.frame_a,
+                            feature.ray_a,
+                            feature.column_a,
+                            walls_of(feature.frame_a),
+                            &obs.first) ||
+          !WallFeaturePoint(feature.frame_b,
+                            feature.ray_b,
+                            feature.column_b,
+                            walls_of(feature.frame_b),
+                            &obs.second)) {
+        continue;
+      }
+      LinearizedPointPair& linearized = wall_linearized_[i];
+      linearized.a = LinearizePoint(geometry_, obs.first, around);
+      linearized.b = LinearizePoint(geometry_, obs.second, around);
+      if (!linearized.a.valid || !linearized.b.valid) continue;
+      const double sigma =
+          options_.wall_feature_sigma_m *
+          std::sqrt(static_cast<double>(feature.in_frame_pair));
+      AddPointToPoint(linearized, keyframe_a, keyframe_b, sigma, loss, problem);
     }
   }
 
@@ -934,6 +1088,7 @@ class StripeSmoother {
         frame_counts_once);
     AddFloorFeatureResiduals(
         end, &round->point_loss, problem, frame_counts_once);
+    AddWallFeatureResiduals(end, &round->point_loss, problem);
     AddPriors(problem);
   }
 
@@ -1128,17 +1283,28 @@ class StripeSmoother {
           (frame_counts_once
                ? std::sqrt(static_cast<double>(feature.in_frame_pair))
                : 1.0);
-      for (const Eigen::Vector2d& normal :
-           {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
-        AddPointPair(&linearized.a,
-                     &linearized.b,
-                     keyframe_a,
-                     keyframe_b,
-                     normal,
-                     sigma,
-                     loss,
-                     problem);
-      }
+      AddPointToPoint(linearized, keyframe_a, keyframe_b, sigma, loss, problem);
+    }
+  }
+
+  // Two sightings of one point must coincide: point-to-line along x and
+  // along y.
+  void AddPointToPoint(const LinearizedPointPair& pair,
+                       int keyframe_a,
+                       int keyframe_b,
+                       double sigma,
+                       ceres::LossFunction* loss,
+                       ceres::Problem* problem) {
+    for (const Eigen::Vector2d& normal :
+         {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
+      AddPointPair(&pair.a,
+                   &pair.b,
+                   keyframe_a,
+                   keyframe_b,
+                   normal,
+                   sigma,
+                   loss,
+                   problem);
     }
   }
 
@@ -1489,6 +1655,9 @@ class StripeSmoother {
     report["floor_features"] = {
         {"frame_pairs", floor_feature_pairs_},
         {"features", static_cast<int>(floor_features_.size())}};
+    report["wall_features"] = {
+        {"frame_pairs", wall_feature_pairs_},
+        {"features", static_cast<int>(wall_features_.size())}};
     report["floor_search"] = {{"candidates", floor_search_candidates_},
                               {"inliers", floor_search_inliers_},
                               {"rounds", floor_search_rounds_}};
@@ -1538,12 +1707,24 @@ class StripeSmoother {
     // Features of its frame pair: they share the frames' ground0 readings.
     int in_frame_pair = 1;
   };
-  struct LinearizedPointPair {
-    LinearizedPoint a, b;
-  };
   std::vector<FloorFeature> floor_features_;
   std::vector<LinearizedPointPair> floor_linearized_;  // per feature, a round
   int floor_feature_pairs_ = 0;
+  // Wall features (TrackWall), frame pair by frame pair: the sightings as
+  // rays and image columns; their points are placed each round.
+  struct WallFeature {
+    int frame_a = 0, frame_b = 0;
+    Eigen::Vector3d ray_a = Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d ray_b = Eigen::Vector3d::UnitZ();
+    double column_a = 0, column_b = 0;
+    int in_frame_pair = 1;  // they share the frames' joint readings
+  };
+  std::vector<WallFeature> wall_features_;
+  // One round's placement of them (the residuals point into these).
+  std::vector<std::pair<StripeObservation, StripeObservation>>
+      wall_observations_;
+  std::vector<LinearizedPointPair> wall_linearized_;
+  int wall_feature_pairs_ = 0;
   int floor_search_rounds_ = 0;
   nlohmann::json slam_report_;
   std::vector<FrameGroup> submaps_;    // stage 1

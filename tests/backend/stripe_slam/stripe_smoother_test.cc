@@ -117,6 +117,26 @@ TEST(StripeSmoother, FloorFeaturesEnterTheJointRoundsWhenAsked) {
   EXPECT_EQ(on.trajectory.size(), off.trajectory.size());
 }
 
+// Wall features are opt-in too: on, most frame pairs of a hallway track
+// the walls' texture (the walls fill the view) into the joint rounds.
+TEST(StripeSmoother, WallFeaturesEnterTheJointRoundsWhenAsked) {
+  const std::string folder =
+      SimulatedRun("smoother-wallfeat", "hallway", 404, 60);
+  StripeSmoothingOptions smoothing;
+  smoothing.em_iterations = 1;
+  smoothing.loop_closure = false;
+  const SmoothingResult off = SmoothRecordedRun(folder, smoothing);
+  EXPECT_EQ(off.report["wall_features"]["features"], 0);
+  smoothing.wall_features = 10;
+  const SmoothingResult on = SmoothRecordedRun(folder, smoothing);
+  const int pairs = on.report["wall_features"]["frame_pairs"];
+  const int features = on.report["wall_features"]["features"];
+  EXPECT_GT(pairs, 40);
+  EXPECT_LE(features, 10 * pairs);
+  EXPECT_GE(features, 6 * pairs);
+  EXPECT_EQ(on.trajectory.size(), off.trajectory.size());
+}
+
 // The joint rounds must straighten odometry, not bend it: on a hallway the
 // walls fix the heading and the side-to-side position, so the drift per
 // metre must drop and the ATE must not grow. (Before keyframes got their
