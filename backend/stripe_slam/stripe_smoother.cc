@@ -394,6 +394,9 @@ class StripeSmoother {
     wall_options.max_features = 2 * options_.wall_features;
     const WallFeatureTracker wall_tracker(run_.camera.camera, wall_options);
     Progress progress("texture", frames_.size());
+    // Frame b's wall stripe serves again as frame a's in the next pair.
+    std::vector<WallStripePoint> walls_of_previous;
+    int previous_with_walls = -1;
     for (size_t b = 1; b < frames_.size(); ++b) {
       progress.Update(b + 1);
       if (frames_[b].run_frame == frames_[b - 1].run_frame + 1) {
@@ -402,7 +405,13 @@ class StripeSmoother {
           TrackFloor(floor_tracker, a, static_cast<int>(b));
         }
         if (options_.wall_features > 0) {
-          TrackWall(wall_tracker, a, static_cast<int>(b));
+          const std::vector<WallStripePoint> walls_a =
+              previous_with_walls == a ? std::move(walls_of_previous)
+                                       : WallStripe(a);
+          walls_of_previous = WallStripe(static_cast<int>(b));
+          previous_with_walls = static_cast<int>(b);
+          TrackWall(
+              wall_tracker, a, static_cast<int>(b), walls_a, walls_of_previous);
         }
       }
       frames_[b - 1].tracking_channel.release();
@@ -517,15 +526,19 @@ class StripeSmoother {
   // Wall texture from frame a to b, each feature on the wall its frame's
   // stripe gives at the current calibration; kept as rays and columns, so
   // that every round places it again (WallFeaturePoint).
-  void TrackWall(const WallFeatureTracker& tracker, int a, int b) {
+  void TrackWall(const WallFeatureTracker& tracker,
+                 int a,
+                 int b,
+                 const std::vector<WallStripePoint>& walls_a,
+                 const std::vector<WallStripePoint>& walls_b) {
     const std::vector<WallCorrespondence> found =
         tracker.Track(frames_[a].tracking_channel,
                       frames_[b].tracking_channel,
                       CameraInBase(a),
                       CameraInBase(b),
                       ModelStep(a, b),
-                      WallStripe(a),
-                      WallStripe(b));
+                      walls_a,
+                      walls_b);
     const int n = std::min<int>(found.size(), options_.wall_features);
     if (n == 0) return;
     ++wall_feature_pairs_;
@@ -544,17 +557,24 @@ class StripeSmoother {
     }
   }
 
+  // A frame's camera and wall stripe at the current calibration, for
+  // placing its wall features.
+  struct FrameWalls {
+    Rigid3d camera;
+    std::vector<WallStripePoint> walls;
+  };
+
   // A wall feature's sighting in frame f (ray, image column) at the
   // current calibration, as a fixed point of `base` for one round.
   bool WallFeaturePoint(int f,
                         const Eigen::Vector3d& ray,
                         double column,
-                        const std::vector<WallStripePoint>& walls,
+                        const FrameWalls& at,
                         StripeObservation* obs) const {
     WallPlane wall;
     Eigen::Vector3d point;
-    if (!WallAt(walls, column, WallFeatureOptions(), &wall) ||
-        !RayOnWall(CameraInBase(f), ray, wall, &point)) {
+    if (!WallAt(at.walls, column, WallFeatureOptions(), &wall) ||
+        !RayOnWall(at.camera, ray, wall, &point)) {
       return false;
     }
     obs->use_fixed_point = true;
@@ -577,10 +597,13 @@ class StripeSmoother {
                                ceres::LossFunction* loss,
                                ceres::Problem* problem) {
     if (wall_features_.empty()) return;
-    std::map<int, std::vector<WallStripePoint>> walls;
-    const auto walls_of = [&](int f) -> const std::vector<WallStripePoint>& {
-      auto it = walls.find(f);
-      if (it == walls.end()) it = walls.emplace(f, WallStripe(f)).first;
+    std::map<int, FrameWalls> frame_walls;
+    const auto walls_of = [&](int f) -> const FrameWalls& {
+      auto it = frame_walls.find(f);
+      if (it == frame_walls.end()) {
+        it = frame_walls.emplace(f, FrameWalls{CameraInBase(f), WallStripe(f)})
+                 .first;
+      }
       return it->second;
     };
     wall_observations_.assign(wall_features_.size(), {});
