@@ -191,6 +191,13 @@ struct LinearizedPointPair {
   LinearizedPoint a, b;
 };
 
+// A frame's camera (base_from_cam0) and wall stripe at the current
+// calibration: where its wall features are placed.
+struct FrameWalls {
+  Rigid3d camera;
+  std::vector<WallStripePoint> walls;
+};
+
 class StripeSmoother {
  public:
   StripeSmoother(const std::string& folder,
@@ -368,7 +375,7 @@ class StripeSmoother {
       frame.run_frame = static_cast<int>(i);
       if (options_.floor_features > 0 || options_.wall_features > 0) {
         // Kept until the floor search has placed the stripe
-        // (TrackFloorFeatures).
+        // (TrackTexture).
         frame.tracking_channel =
             TrackingChannel(*image, detector_options.color.bgr_channel);
       }
@@ -390,12 +397,11 @@ class StripeSmoother {
     FloorFeatureOptions floor_options;
     floor_options.max_features = 2 * options_.floor_features;
     const FloorFeatureTracker floor_tracker(run_.camera.camera, floor_options);
-    WallFeatureOptions wall_options;
-    wall_options.max_features = 2 * options_.wall_features;
-    const WallFeatureTracker wall_tracker(run_.camera.camera, wall_options);
+    wall_options_.max_features = 2 * options_.wall_features;
+    const WallFeatureTracker wall_tracker(run_.camera.camera, wall_options_);
     Progress progress("texture", frames_.size());
-    // Frame b's wall stripe serves again as frame a's in the next pair.
-    std::vector<WallStripePoint> walls_of_previous;
+    // Frame b's walls serve again as frame a's in the next pair.
+    FrameWalls walls_of_previous;
     int previous_with_walls = -1;
     for (size_t b = 1; b < frames_.size(); ++b) {
       progress.Update(b + 1);
@@ -405,10 +411,10 @@ class StripeSmoother {
           TrackFloor(floor_tracker, a, static_cast<int>(b));
         }
         if (options_.wall_features > 0) {
-          const std::vector<WallStripePoint> walls_a =
-              previous_with_walls == a ? std::move(walls_of_previous)
-                                       : WallStripe(a);
-          walls_of_previous = WallStripe(static_cast<int>(b));
+          const FrameWalls walls_a = previous_with_walls == a
+                                         ? std::move(walls_of_previous)
+                                         : WallsOf(a);
+          walls_of_previous = WallsOf(static_cast<int>(b));
           previous_with_walls = static_cast<int>(b);
           TrackWall(
               wall_tracker, a, static_cast<int>(b), walls_a, walls_of_previous);
@@ -447,9 +453,11 @@ class StripeSmoother {
   }
 
   // Frame f's stripe points at the current calibration, with the pixel
-  // each was detected at (the point re-projected).
-  std::vector<StripePixelPoint> StripePixels(int f) const {
-    const Rigid3d camera_from_base = CameraInBase(f).inverse();
+  // each was detected at (the point re-projected); camera is
+  // CameraInBase(f).
+  std::vector<StripePixelPoint> StripePixels(int f,
+                                             const Rigid3d& camera) const {
+    const Rigid3d camera_from_base = camera.inverse();
     std::vector<StripePixelPoint> stripe;
     for (int o : frames_[f].observations) {
       StripePixelPoint q;
@@ -470,16 +478,21 @@ class StripeSmoother {
   }
 
   // Frame f's stripe points on walls at the current calibration: not floor
-  // hits, and above the map's floor band.
-  std::vector<WallStripePoint> WallStripe(int f) const {
+  // hits, and above the map's floor band; camera is CameraInBase(f).
+  std::vector<WallStripePoint> WallStripe(int f, const Rigid3d& camera) const {
     std::vector<WallStripePoint> walls;
-    for (const StripePixelPoint& q : StripePixels(f)) {
+    for (const StripePixelPoint& q : StripePixels(f, camera)) {
       if (q.on_floor || q.point_in_floor.z() < kWallFeatureMinHeightM) {
         continue;
       }
       walls.push_back({q.pixel, q.point_in_floor.head<2>()});
     }
     return walls;
+  }
+
+  FrameWalls WallsOf(int f) const {
+    const Rigid3d camera = CameraInBase(f);
+    return {camera, WallStripe(f, camera)};
   }
 
   // Floor texture from frame a to b: the stripe's walls masked
@@ -495,7 +508,8 @@ class StripeSmoother {
         fb.tracking_channel,
         camera_a,
         ModelStep(a, b) * CameraInBase(b),
-        ClearFloorRows(run_.camera.camera, camera_a, StripePixels(a)));
+        ClearFloorRows(
+            run_.camera.camera, camera_a, StripePixels(a, camera_a)));
     const int n = std::min<int>(found.size(), options_.floor_features);
     if (n == 0) return;
     ++floor_feature_pairs_;
@@ -529,16 +543,16 @@ class StripeSmoother {
   void TrackWall(const WallFeatureTracker& tracker,
                  int a,
                  int b,
-                 const std::vector<WallStripePoint>& walls_a,
-                 const std::vector<WallStripePoint>& walls_b) {
+                 const FrameWalls& walls_a,
+                 const FrameWalls& walls_b) {
     const std::vector<WallCorrespondence> found =
         tracker.Track(frames_[a].tracking_channel,
                       frames_[b].tracking_channel,
-                      CameraInBase(a),
-                      CameraInBase(b),
+                      walls_a.camera,
+                      walls_b.camera,
                       ModelStep(a, b),
-                      walls_a,
-                      walls_b);
+                      walls_a.walls,
+                      walls_b.walls);
     const int n = std::min<int>(found.size(), options_.wall_features);
     if (n == 0) return;
     ++wall_feature_pairs_;
@@ -557,13 +571,6 @@ class StripeSmoother {
     }
   }
 
-  // A frame's camera and wall stripe at the current calibration, for
-  // placing its wall features.
-  struct FrameWalls {
-    Rigid3d camera;
-    std::vector<WallStripePoint> walls;
-  };
-
   // A wall feature's sighting in frame f (ray, image column) at the
   // current calibration, as a fixed point of `base` for one round.
   bool WallFeaturePoint(int f,
@@ -573,7 +580,7 @@ class StripeSmoother {
                         StripeObservation* obs) const {
     WallPlane wall;
     Eigen::Vector3d point;
-    if (!WallAt(at.walls, column, WallFeatureOptions(), &wall) ||
+    if (!WallAt(at.walls, column, wall_options_, &wall) ||
         !RayOnWall(at.camera, ray, wall, &point)) {
       return false;
     }
@@ -582,9 +589,6 @@ class StripeSmoother {
     obs->frame = f;
     obs->keyframe = frames_[f].keyframe;
     obs->anchor_from_frame = anchor_from_frame_[f];
-    obs->joints = frames_[f].joints.data();
-    obs->ground = frames_[f].ground;
-    obs->pan_radians = frames_[f].pan_radians;
     return true;
   }
 
@@ -601,8 +605,7 @@ class StripeSmoother {
     const auto walls_of = [&](int f) -> const FrameWalls& {
       auto it = frame_walls.find(f);
       if (it == frame_walls.end()) {
-        it = frame_walls.emplace(f, FrameWalls{CameraInBase(f), WallStripe(f)})
-                 .first;
+        it = frame_walls.emplace(f, WallsOf(f)).first;
       }
       return it->second;
     };
@@ -1704,6 +1707,8 @@ class StripeSmoother {
   }
 
   StripeSmoothingOptions options_;
+  // The wall tracker's and every round's placing of its features.
+  WallFeatureOptions wall_options_;
   RecordedRun run_;
   StripeGeometry geometry_;
   std::optional<CalibrationFile> prior_file_;

@@ -23,6 +23,25 @@ bool WallAt(const std::vector<WallStripePoint>& walls,
     ++n;
   }
   if (n < std::max(2, options.min_line_points)) return false;
+  if (options.cover_columns > 0) {
+    // The wall must run on both sides of u without a break (a doorway, the
+    // end of a wall): a window there sees whatever lies beyond.
+    std::vector<double> columns;
+    for (const WallStripePoint& p : walls) {
+      if (std::abs(p.pixel.x() - u) <=
+          options.cover_columns + options.max_gap_columns) {
+        columns.push_back(p.pixel.x());
+      }
+    }
+    std::sort(columns.begin(), columns.end());
+    if (columns.empty() || columns.front() > u - options.cover_columns ||
+        columns.back() < u + options.cover_columns) {
+      return false;
+    }
+    for (size_t i = 1; i < columns.size(); ++i) {
+      if (columns[i] - columns[i - 1] > options.max_gap_columns) return false;
+    }
+  }
   mean /= n;
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
   for (const WallStripePoint& p : walls) {
@@ -56,6 +75,44 @@ bool RayOnWall(const Rigid3d& base_from_camera,
   return true;
 }
 
+int RowBelowTopEdge(const cv::Mat& image,
+                    int u,
+                    int v_high,
+                    int v_low,
+                    const WallFeatureOptions& options) {
+  const WallFeatureOptions& o = options;
+  const int c0 = std::max(0, u - o.band_half_columns);
+  const int c1 = std::min(image.cols - 1, u + o.band_half_columns);
+  const int top = std::max(2, v_high);
+  const int bottom = std::min(image.rows - 3, v_low);
+  if (bottom - top < 5 || c1 < c0) return v_high;
+  // The step at row v: rows v+1, v+2 against v-1, v-2, over the columns.
+  std::vector<double> steps;
+  int best_row = -1;
+  double best = 0;
+  for (int v = top; v < bottom; ++v) {
+    double sum = 0;
+    for (int c = c0; c <= c1; ++c) {
+      sum += static_cast<double>(image.at<uint8_t>(v + 1, c)) +
+             image.at<uint8_t>(v + 2, c) - image.at<uint8_t>(v - 1, c) -
+             image.at<uint8_t>(v - 2, c);
+    }
+    const double step = std::abs(sum) / (2.0 * (c1 - c0 + 1));
+    steps.push_back(step);
+    if (step > best) {
+      best = step;
+      best_row = v;
+    }
+  }
+  std::nth_element(
+      steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double median = steps[steps.size() / 2];
+  if (best < o.top_edge_min_step || best < o.top_edge_ratio * median) {
+    return v_high;
+  }
+  return best_row + o.window_px / 2 + 1;
+}
+
 WallFeatureTracker::WallFeatureTracker(const PinholeCamera& camera,
                                        const WallFeatureOptions& options)
     : camera_(camera), options_(options) {}
@@ -81,7 +138,10 @@ std::vector<WallCorrespondence> WallFeatureTracker::Track(
     const int u = static_cast<int>(std::lround(p.pixel.x()));
     const int v_low =
         static_cast<int>(std::floor(p.pixel.y())) - o.stripe_margin_px;
-    const int v_high = v_low - o.band_above_stripe_px;
+    int v_high = v_low - o.band_above_stripe_px;
+    if (o.top_edge_ratio > 0) {
+      v_high = std::max(v_high, RowBelowTopEdge(image_a, u, v_high, v_low, o));
+    }
     for (int du = -o.band_half_columns; du <= o.band_half_columns; ++du) {
       const int c = u + du;
       if (c < o.border_px || c >= width - o.border_px) continue;

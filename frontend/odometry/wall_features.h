@@ -25,12 +25,23 @@ struct WallFeatureOptions {
   int stripe_margin_px = 5;       // the laser's own light
   int band_half_columns = 2;      // each stripe column clears its neighbours
   int border_px = 6;
+  // A wall's top edge below the camera ends the band (RowBelowTopEdge): a
+  // step in brightness of at least top_edge_min_step grey levels and
+  // top_edge_ratio times the band's median step; 0 keeps the whole band.
+  double top_edge_ratio = 5;
+  double top_edge_min_step = 6;
   // The local wall: a line through the stripe's wall points within this
   // many columns of the feature, at least min_line_points of them, whose
   // RMS distance from the line stays below max_line_rms_m (no corner).
   double line_half_columns = 12;
   int min_line_points = 4;
   double max_line_rms_m = 0.004;
+  // The stripe must run cover_columns past the feature's column on both
+  // sides (a tracking window's half and one), no two of its points there
+  // further apart than max_gap_columns: else the window may look past the
+  // wall's end or through a doorway. 0 skips the check.
+  double cover_columns = 6;
+  double max_gap_columns = 3;
   int window_px = 11;  // Lucas-Kanade
   int pyramid_levels = 2;
   double max_forward_backward_px = 0.3;
@@ -55,11 +66,25 @@ struct WallPlane {
 
 // The wall at image column u: the vertical plane through the line fitted
 // to `walls` within options.line_half_columns of u; false when too few
-// points are there or they do not lie on one line.
+// points are there, they do not lie on one line, or the stripe does not
+// cover u (options.cover_columns).
 bool WallAt(const std::vector<WallStripePoint>& walls,
             double u,
             const WallFeatureOptions& options,
             WallPlane* wall);
+
+// Where a wall lower than the camera ends in image column u: when the
+// strongest brightness step up rows v_high..v_low (the band above the
+// stripe) stands out of the band's texture, the first row below it that
+// a tracking window can use without reaching over it; else v_high. What
+// lies above a wall's top edge is whatever is behind the wall, and a
+// corner there (the edge against the background) slides along the edge
+// as the view changes: tracked, it walks with the background.
+int RowBelowTopEdge(const cv::Mat& image,
+                    int u,
+                    int v_high,
+                    int v_low,
+                    const WallFeatureOptions& options);
 
 // Where a ray from a camera at base_from_camera meets the wall; false when
 // it runs parallel to it or away from it.

@@ -14,13 +14,16 @@
 #include "frontend/range/stripe_geometry.h"
 #include "frontend/stripe/stripe_detector.h"
 #include "frontend/stripe/stripe_scan.h"
+#include "simulation/scene.h"
 #include "simulation/simulate_run.h"
+#include "simulation/world.h"
 #include "tests/support/sample_run.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +53,12 @@ TEST(WallAt, FitsTheStripesLineAndRefusesACorner) {
               1e-9);
   EXPECT_FALSE(WallAt(corner, 110, options, &wall));
   EXPECT_FALSE(WallAt(straight, 160, options, &wall)) << "no stripe there";
+  EXPECT_FALSE(WallAt(straight, 116, options, &wall))
+      << "a window there reaches past the wall's end";
+  std::vector<WallStripePoint> doorway = straight;
+  doorway.erase(doorway.begin() + 8, doorway.begin() + 13);
+  EXPECT_FALSE(WallAt(doorway, 110, options, &wall))
+      << "a break in the stripe: a window there looks through it";
 
   // A camera at 0.2 m looking along +y meets the wall where y = 0.5.
   const Rigid3d camera(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 0.2));
@@ -60,6 +69,27 @@ TEST(WallAt, FitsTheStripesLineAndRefusesACorner) {
   EXPECT_NEAR(p.z(), 0.2, 1e-9);
   EXPECT_FALSE(RayOnWall(camera, Eigen::Vector3d(0, -1, 0), wall, &p))
       << "the wall is behind";
+}
+
+TEST(RowBelowTopEdge, EndsTheBandBelowAWallsTopEdge) {
+  // Textured wall from row 40 down, a brighter background above it.
+  cv::Mat image(120, 60, CV_8UC1);
+  cv::randu(image, cv::Scalar(90), cv::Scalar(110));
+  image.rowRange(0, 40) += cv::Scalar(60);
+  const WallFeatureOptions options;
+  const int half_window = options.window_px / 2;
+  // The band runs from row 10 to row 90; no window may reach row 39.
+  const int row = RowBelowTopEdge(image, 30, 10, 90, options);
+  EXPECT_GE(row - half_window, 40);
+  EXPECT_LE(row - half_window, 42);
+  // Without the edge the whole band is kept.
+  cv::Mat plain(120, 60, CV_8UC1);
+  cv::randu(plain, cv::Scalar(90), cv::Scalar(110));
+  EXPECT_EQ(RowBelowTopEdge(plain, 30, 10, 90, options), 10);
+  WallFeatureOptions off = options;
+  off.top_edge_ratio = 0;
+  off.top_edge_min_step = 1e9;
+  EXPECT_EQ(RowBelowTopEdge(image, 30, 10, 90, off), 10);
 }
 
 TEST(PlanarConsensus, KeepsThePointsOfOneRigidMotion) {
@@ -93,16 +123,31 @@ struct WallStats {
   double MeanAlongWalk() const { return sum_along_walk / features; }
 };
 
-// Tracks every consecutive pair of a hallway run, the guess of each step
-// moved by guess_error (metres along the floor, radians of yaw), and
-// scores the features in world at the true poses.
-WallStats TrackHallway(const Eigen::Vector3d& guess_error) {
+struct TrackSettings {
+  std::string scene = "hallway";
+  int frames = 80;
+  // Added to the guess of each step: metres along the floor, radians of
+  // yaw.
+  Eigen::Vector3d guess_error = Eigen::Vector3d::Zero();
+  // The readings' cameras (as the smoother has them) or the true ones.
+  bool true_cameras = false;
+};
+
+// Tracks every consecutive pair of a run (seed 404) and hands each
+// correspondence, with its frame a, to `each`; returns the pairs' counts
+// in a WallStats whose error sums are left to `each`.
+WallStats TrackRun(const TrackSettings& settings,
+                   const std::function<void(size_t frame_a,
+                                            const SimulationTruth& truth,
+                                            const WallCorrespondence& c,
+                                            WallStats* stats)>& each) {
   SimulationOptions options;
-  options.scene = "hallway";
+  options.scene = settings.scene;
   options.seed = 404;
-  options.frames = 80;
+  options.frames = settings.frames;
   options.quiet = true;
-  const std::string dir = testing::TemporaryFolder("wall-features") + "/run";
+  const std::string dir =
+      testing::TemporaryFolder("wall-features-" + settings.scene) + "/run";
   SimulationTruth truth;
   SimulateRun(options, dir, &truth);
   RecordedRun run = ReadRecordedRun(dir);
@@ -143,18 +188,24 @@ WallStats TrackHallway(const Eigen::Vector3d& guess_error) {
       if (p.floor_hit || p.z_in_base < 0.03) continue;
       walls.push_back({Eigen::Vector2d(p.u, p.v), p.xy_in_base});
     }
-    const Rigid3d camera = BaseFromCamera<double>(
+    Rigid3d camera = BaseFromCamera<double>(
         run.config.chain, scan.joints.data(), scan.ground, mount, ground_bias);
+    if (settings.true_cameras) {
+      const SE2d& base = truth.world_from_base[frame];
+      const Rigid3d world_from_base(
+          AxisAngleRotation(Eigen::Vector3d(0, 0, 1), base.theta),
+          Eigen::Vector3d(base.x, base.y, 0));
+      camera = world_from_base.inverse() * truth.world_from_camera[frame];
+    }
     if (frame > 0) {
       ++stats.pairs;
       const SE2d& base_a = truth.world_from_base[frame - 1];
       const SE2d& base_b = truth.world_from_base[frame];
       const SE2d step = base_a.inverse() * base_b;
+      const Eigen::Vector3d& error = settings.guess_error;
       const Rigid3d guess(
-          AxisAngleRotation(Eigen::Vector3d(0, 0, 1),
-                            step.theta + guess_error.z()),
-          Eigen::Vector3d(
-              step.x + guess_error.x(), step.y + guess_error.y(), 0));
+          AxisAngleRotation(Eigen::Vector3d(0, 0, 1), step.theta + error.z()),
+          Eigen::Vector3d(step.x + error.x(), step.y + error.y(), 0));
       const std::vector<WallCorrespondence> found =
           tracker.Track(previous,
                         channel,
@@ -164,15 +215,9 @@ WallStats TrackHallway(const Eigen::Vector3d& guess_error) {
                         previous_walls,
                         walls);
       if (!found.empty()) ++stats.tracked_pairs;
-      const Eigen::Vector2d walk =
-          (base_b.translation() - base_a.translation()).normalized();
       for (const WallCorrespondence& c : found) {
-        const Eigen::Vector2d error =
-            base_a * Eigen::Vector2d(c.point_a.head<2>()) -
-            base_b * Eigen::Vector2d(c.point_b.head<2>());
-        stats.sum_squared_error += error.squaredNorm();
-        stats.sum_along_walk += error.dot(walk);
         ++stats.features;
+        each(frame - 1, truth, c, &stats);
       }
     }
     previous = channel.clone();
@@ -180,6 +225,29 @@ WallStats TrackHallway(const Eigen::Vector3d& guess_error) {
     previous_camera = camera;
   }
   return stats;
+}
+
+// A feature's wall point seen from frame a and from frame b, in world at
+// the true poses: the same point when it is tracked and placed right.
+WallStats TrackHallway(const Eigen::Vector3d& guess_error) {
+  TrackSettings settings;
+  settings.guess_error = guess_error;
+  return TrackRun(
+      settings,
+      [](size_t a,
+         const SimulationTruth& truth,
+         const WallCorrespondence& c,
+         WallStats* stats) {
+        const SE2d& base_a = truth.world_from_base[a];
+        const SE2d& base_b = truth.world_from_base[a + 1];
+        const Eigen::Vector2d walk =
+            (base_b.translation() - base_a.translation()).normalized();
+        const Eigen::Vector2d error =
+            base_a * Eigen::Vector2d(c.point_a.head<2>()) -
+            base_b * Eigen::Vector2d(c.point_b.head<2>());
+        stats->sum_squared_error += error.squaredNorm();
+        stats->sum_along_walk += error.dot(walk);
+      });
 }
 
 // Unbiased along the walk at the readings' cameras, where a floor
@@ -207,6 +275,50 @@ TEST(WallFeatureTracker, FollowsTheTextureNotTheGuess) {
   EXPECT_GE(stats.tracked_pairs, 0.75 * stats.pairs);
   EXPECT_LT(stats.Rms(), 0.004);
   EXPECT_LT(std::abs(stats.MeanAlongWalk()), 0.0006);
+}
+
+// In the rooms the camera looks over walls lower than itself and through
+// doorways. Texture there lies behind the wall the stripe gives, and a
+// corner of a wall's top edge against the background slides along the
+// edge: either walks with the background. Each feature's ray, cast from
+// the true camera into the scene, must meet the wall it was placed on.
+TEST(WallFeatureTracker, PlacesItsFeaturesOnTheWallTheyAreOn) {
+  TrackSettings settings;
+  settings.scene = "rooms";
+  settings.frames = 100;
+  settings.true_cameras = true;
+  SimulationOptions options;
+  options.scene = settings.scene;
+  options.seed = 404;
+  const Scene scene = RunScene(options);
+  int elsewhere = 0;
+  const WallStats stats = TrackRun(
+      settings,
+      [&](size_t a,
+          const SimulationTruth& truth,
+          const WallCorrespondence& c,
+          WallStats*) {
+        const Rigid3d& camera = truth.world_from_camera[a];
+        const RayHit hit =
+            scene.world.RayCast(camera.translation, camera.rotation * c.ray_a);
+        const SE2d& base = truth.world_from_base[a];
+        const Rigid3d world_from_base(
+            AxisAngleRotation(Eigen::Vector3d(0, 0, 1), base.theta),
+            Eigen::Vector3d(base.x, base.y, 0));
+        const Eigen::Vector3d placed = world_from_base * c.point_a;
+        if (!hit.hit() || (hit.point_in_world - placed).norm() > 0.02) {
+          ++elsewhere;
+        }
+      });
+  std::printf("rooms: %d of %d pairs, %d features, %d not on their wall\n",
+              stats.tracked_pairs,
+              stats.pairs,
+              stats.features,
+              elsewhere);
+  EXPECT_GE(stats.tracked_pairs, 0.3 * stats.pairs);
+  EXPECT_GE(stats.features, 5 * stats.tracked_pairs);
+  // Without the top-edge and doorway checks, 74 of 560 (13 %).
+  EXPECT_LT(elsewhere, 0.04 * stats.features);
 }
 
 }  // namespace
