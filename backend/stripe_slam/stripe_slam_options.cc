@@ -62,6 +62,7 @@ const std::map<std::string, Field>& Fields() {
       {"floor_feature_sigma_rad", MakeField(&O::floor_feature_sigma_rad)},
       {"wall_features", MakeField(&O::wall_features)},
       {"wall_feature_sigma_m", MakeField(&O::wall_feature_sigma_m)},
+      {"wall_feature_pairs", MakeField(&O::wall_feature_pairs)},
       {"floor_height_m", MakeField(&O::floor_height_m)},
       {"floor_wall_margin_columns", MakeField(&O::floor_wall_margin_columns)},
       {"robust_scale", MakeField(&O::robust_scale)},
@@ -172,6 +173,11 @@ StripeSmoothingOptions LoadStripeSmoothingOptions(const YAML::Node& node,
                      0,
                      "stripe_slam: wall_features must be >= 0 (0: off) and "
                      "wall_feature_sigma_m positive");
+  }
+  if (options.wall_feature_pairs != "frames" &&
+      options.wall_feature_pairs != "keyframes") {
+    throw InputError(
+        path, 0, "stripe_slam.wall_feature_pairs must be frames|keyframes");
   }
   return options;
 }

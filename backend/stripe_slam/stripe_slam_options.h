@@ -78,14 +78,20 @@ struct StripeSmoothingOptions {
   // carried to the floor.
   int floor_features = 0;
   double floor_feature_sigma_rad = 0.004;
-  // Wall texture tracked from each frame to the next (wall_features.h):
-  // up to this many features a frame pair, each placed on the wall its
-  // frame's stripe gives, enter the joint rounds as point-to-point pairs;
-  // 0 turns it off. The points are re-placed at each round's calibration
+  // Wall texture tracked between frames (wall_features.h): up to this
+  // many features a frame pair, each placed on the wall its frame's
+  // stripe gives, enter the joint rounds as point-to-point pairs; 0 turns
+  // it off. The points are re-placed at each round's calibration
   // and held within it. The sigma is per feature, and a frame pair's
   // features count as one (they share its head-joint readings).
-  int wall_features = 0;
+  int wall_features = 20;
   double wall_feature_sigma_m = 0.003;
+  // Which frames the wall texture is tracked between: "frames", each
+  // frame and the next; "keyframes", each keyframe's anchor frame and the
+  // next one's, the keyframe poses alone then carrying the step (a pair
+  // inside one keyframe can only move the odometry block, for the whole
+  // run).
+  std::string wall_feature_pairs = "keyframes";
   double robust_scale = 2.0;  // Cauchy loss scale, in sigmas
   int max_points_per_submap = 1500;
 
@@ -106,9 +112,11 @@ struct StripeSmoothingOptions {
   double prior_mount_translation_m = 0.002;
   double prior_ground_height_m = 0.01;
   double prior_ground_angle_rad = 0.03;
-  // The calibrated motion model's speed scale is trusted to 1 %: the
-  // stripes constrain the run's scale only weakly (docs/results.md).
-  double prior_odometry_scale = 0.01;  // relative
+  // The calibrated motion model's speed scale, trusted to 3 %: the
+  // stripes' shape alone constrains the run's scale only weakly, the
+  // walls' texture (wall_features) measures the walk (docs/results.md,
+  // sessions 15 and 16).
+  double prior_odometry_scale = 0.03;  // relative
   double prior_heading_drift_rad_per_m = 0.05;
   double prior_yaw_gain = 0.05;  // relative error of commanded turn rates
   double prior_lateral_drift_m_per_m = 0.05;  // sideways slip per metre

@@ -400,9 +400,16 @@ class StripeSmoother {
     wall_options_.max_features = 2 * options_.wall_features;
     const WallFeatureTracker wall_tracker(run_.camera.camera, wall_options_);
     Progress progress("texture", frames_.size());
+    const bool wall_frames =
+        options_.wall_features > 0 && options_.wall_feature_pairs == "frames";
+    const bool wall_keyframes = options_.wall_features > 0 &&
+                                options_.wall_feature_pairs == "keyframes";
     // Frame b's walls serve again as frame a's in the next pair.
     FrameWalls walls_of_previous;
     int previous_with_walls = -1;
+    // The last keyframe anchor's walls, its image kept until the next.
+    FrameWalls walls_of_anchor;
+    int anchor = -1;
     for (size_t b = 1; b < frames_.size(); ++b) {
       progress.Update(b + 1);
       if (frames_[b].run_frame == frames_[b - 1].run_frame + 1) {
@@ -410,7 +417,7 @@ class StripeSmoother {
         if (options_.floor_features > 0) {
           TrackFloor(floor_tracker, a, static_cast<int>(b));
         }
-        if (options_.wall_features > 0) {
+        if (wall_frames) {
           const FrameWalls walls_a = previous_with_walls == a
                                          ? std::move(walls_of_previous)
                                          : WallsOf(a);
@@ -420,9 +427,32 @@ class StripeSmoother {
               wall_tracker, a, static_cast<int>(b), walls_a, walls_of_previous);
         }
       }
-      frames_[b - 1].tracking_channel.release();
+      if (wall_keyframes) {
+        if (b == 1) {
+          anchor = keyframes_[frames_[0].keyframe].anchor_frame == 0 ? 0 : -1;
+          if (anchor == 0) walls_of_anchor = WallsOf(0);
+        }
+        const int k = frames_[b].keyframe;
+        if (keyframes_[k].anchor_frame == static_cast<int>(b)) {
+          FrameWalls walls_b = WallsOf(static_cast<int>(b));
+          if (anchor >= 0 && frames_[anchor].keyframe == k - 1) {
+            TrackWall(wall_tracker,
+                      anchor,
+                      static_cast<int>(b),
+                      walls_of_anchor,
+                      walls_b);
+          }
+          if (anchor >= 0) frames_[anchor].tracking_channel.release();
+          anchor = static_cast<int>(b);
+          walls_of_anchor = std::move(walls_b);
+        }
+      }
+      if (static_cast<int>(b) - 1 != anchor) {
+        frames_[b - 1].tracking_channel.release();
+      }
     }
     if (!frames_.empty()) frames_.back().tracking_channel.release();
+    if (anchor >= 0) frames_[anchor].tracking_channel.release();
     progress.Finish();
     for (FloorFeature& feature : floor_features_) {
       for (StripeObservation* obs : {&feature.a, &feature.b}) {

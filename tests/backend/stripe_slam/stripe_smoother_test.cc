@@ -14,12 +14,15 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
+#include <string>
 
 namespace stripeslam {
 namespace {
@@ -97,45 +100,60 @@ TEST(StripeSmoother, SmoothsAShortSimulatedRunOneRowPerFrame) {
   EXPECT_LT(scale, 1 + bound);
 }
 
-// Floor features are opt-in: off, the report counts none; on, the frames'
-// floor texture enters the joint rounds and the run still smooths.
-TEST(StripeSmoother, FloorFeaturesEnterTheJointRoundsWhenAsked) {
+// Texture features: off, none enter the joint rounds; on, the
+// frame pairs of a hallway track the floor's or the walls' texture into
+// them (the walls fill the view), between consecutive frames or
+// consecutive keyframes' anchors.
+struct TextureCase {
+  std::string name;
+  std::string report_key;  // report.json's entry
+  int floor_features = 0;
+  int wall_features = 0;
+  std::string wall_feature_pairs = "frames";
+  int min_pairs = 0;  // of the 60 frames' 59 pairs (9 keyframe pairs)
+  int min_features_per_pair = 0;
+};
+
+// ctest lists the case by its name.
+void PrintTo(const TextureCase& c, std::ostream* os) { *os << c.name; }
+
+class TextureFeatures : public ::testing::TestWithParam<TextureCase> {};
+
+TEST_P(TextureFeatures, EnterTheJointRoundsWhenAsked) {
+  const TextureCase& c = GetParam();
   const std::string folder =
-      SimulatedRun("smoother-floorfeat", "hallway", 404, 60);
+      SimulatedRun("smoother-texture-" + c.name, "hallway", 404, 60);
   StripeSmoothingOptions smoothing;
   smoothing.em_iterations = 1;
   smoothing.loop_closure = false;
+  smoothing.floor_features = 0;
+  smoothing.wall_features = 0;
   const SmoothingResult off = SmoothRecordedRun(folder, smoothing);
-  EXPECT_EQ(off.report["floor_features"]["features"], 0);
-  smoothing.floor_features = 10;
+  EXPECT_EQ(off.report[c.report_key]["features"], 0);
+  smoothing.floor_features = c.floor_features;
+  smoothing.wall_features = c.wall_features;
+  smoothing.wall_feature_pairs = c.wall_feature_pairs;
   const SmoothingResult on = SmoothRecordedRun(folder, smoothing);
-  const int pairs = on.report["floor_features"]["frame_pairs"];
-  const int features = on.report["floor_features"]["features"];
-  EXPECT_GT(pairs, 10);
-  EXPECT_LE(features, 10 * pairs);
-  EXPECT_GE(features, 4 * pairs);
+  const int pairs = on.report[c.report_key]["frame_pairs"];
+  const int features = on.report[c.report_key]["features"];
+  const int per_pair = std::max(c.floor_features, c.wall_features);
+  EXPECT_GE(pairs, c.min_pairs);
+  EXPECT_LE(features, per_pair * pairs);
+  EXPECT_GE(features, c.min_features_per_pair * pairs);
   EXPECT_EQ(on.trajectory.size(), off.trajectory.size());
 }
 
-// Wall features are opt-in too: on, most frame pairs of a hallway track
-// the walls' texture (the walls fill the view) into the joint rounds.
-TEST(StripeSmoother, WallFeaturesEnterTheJointRoundsWhenAsked) {
-  const std::string folder =
-      SimulatedRun("smoother-wallfeat", "hallway", 404, 60);
-  StripeSmoothingOptions smoothing;
-  smoothing.em_iterations = 1;
-  smoothing.loop_closure = false;
-  const SmoothingResult off = SmoothRecordedRun(folder, smoothing);
-  EXPECT_EQ(off.report["wall_features"]["features"], 0);
-  smoothing.wall_features = 10;
-  const SmoothingResult on = SmoothRecordedRun(folder, smoothing);
-  const int pairs = on.report["wall_features"]["frame_pairs"];
-  const int features = on.report["wall_features"]["features"];
-  EXPECT_GT(pairs, 40);
-  EXPECT_LE(features, 10 * pairs);
-  EXPECT_GE(features, 6 * pairs);
-  EXPECT_EQ(on.trajectory.size(), off.trajectory.size());
-}
+INSTANTIATE_TEST_SUITE_P(
+    StripeSmoother,
+    TextureFeatures,
+    ::testing::Values(
+        TextureCase{"floor", "floor_features", 10, 0, "frames", 11, 4},
+        TextureCase{"walls", "wall_features", 0, 10, "frames", 41, 6},
+        TextureCase{
+            "walls_keyframes", "wall_features", 0, 10, "keyframes", 6, 6}),
+    [](const ::testing::TestParamInfo<TextureCase>& info) {
+      return info.param.name;
+    });
 
 // The joint rounds must straighten odometry, not bend it: on a hallway the
 // walls fix the heading and the side-to-side position, so the drift per
