@@ -626,8 +626,12 @@ class StripeSmoother {
   // (x and y) for the pairs whose keyframes are all below `end`, sigma
   // wall_feature_sigma_m times sqrt(features of its frame pair). Placed
   // at the current calibration and held in the round: the walk along the
-  // walls at the current range scale.
-  void AddWallFeatureResiduals(int end,
+  // walls at the current range scale. A pair of two anchor frames whose
+  // keyframes are both held (below first_free) depends on no free
+  // variable and is left out: in the incremental pass the past's pairs
+  // would otherwise be evaluated in every window.
+  void AddWallFeatureResiduals(int first_free,
+                               int end,
                                ceres::LossFunction* loss,
                                ceres::Problem* problem) {
     if (wall_features_.empty()) return;
@@ -650,6 +654,11 @@ class StripeSmoother {
       const int keyframe_a = frames_[feature.frame_a].keyframe;
       const int keyframe_b = frames_[feature.frame_b].keyframe;
       if (std::max(keyframe_a, keyframe_b) >= end) continue;
+      if (std::max(keyframe_a, keyframe_b) < first_free &&
+          keyframes_[keyframe_a].anchor_frame == feature.frame_a &&
+          keyframes_[keyframe_b].anchor_frame == feature.frame_b) {
+        continue;
+      }
       std::pair<StripeObservation, StripeObservation>& obs =
           wall_observations_[i];
       if (!WallFeaturePoint(feature.frame_a,
@@ -1144,7 +1153,7 @@ class StripeSmoother {
         frame_counts_once);
     AddFloorFeatureResiduals(
         end, &round->point_loss, problem, frame_counts_once);
-    AddWallFeatureResiduals(end, &round->point_loss, problem);
+    AddWallFeatureResiduals(scope.first_free, end, &round->point_loss, problem);
     AddPriors(problem);
   }
 
