@@ -410,6 +410,11 @@ class StripeSmoother {
     // The last keyframe anchor's walls, its image kept until the next.
     FrameWalls walls_of_anchor;
     int anchor = -1;
+    if (wall_keyframes && !frames_.empty() &&
+        keyframes_[frames_[0].keyframe].anchor_frame == 0) {
+      anchor = 0;
+      walls_of_anchor = WallsOf(0);
+    }
     for (size_t b = 1; b < frames_.size(); ++b) {
       progress.Update(b + 1);
       if (frames_[b].run_frame == frames_[b - 1].run_frame + 1) {
@@ -428,10 +433,6 @@ class StripeSmoother {
         }
       }
       if (wall_keyframes) {
-        if (b == 1) {
-          anchor = keyframes_[frames_[0].keyframe].anchor_frame == 0 ? 0 : -1;
-          if (anchor == 0) walls_of_anchor = WallsOf(0);
-        }
         const int k = frames_[b].keyframe;
         if (keyframes_[k].anchor_frame == static_cast<int>(b)) {
           FrameWalls walls_b = WallsOf(static_cast<int>(b));

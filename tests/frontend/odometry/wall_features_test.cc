@@ -14,6 +14,7 @@
 #include "frontend/range/stripe_geometry.h"
 #include "frontend/stripe/stripe_detector.h"
 #include "frontend/stripe/stripe_scan.h"
+#include "simulation/robot_model.h"
 #include "simulation/scene.h"
 #include "simulation/simulate_run.h"
 #include "simulation/world.h"
@@ -22,6 +23,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -125,6 +127,7 @@ struct WallStats {
 
 struct TrackSettings {
   std::string scene = "hallway";
+  uint64_t seed = 404;
   int frames = 80;
   // Added to the guess of each step: metres along the floor, radians of
   // yaw.
@@ -133,7 +136,7 @@ struct TrackSettings {
   bool true_cameras = false;
 };
 
-// Tracks every consecutive pair of a run (seed 404) and hands each
+// Tracks every consecutive pair of a run and hands each
 // correspondence, with its frame a, to `each`; returns the pairs' counts
 // in a WallStats whose error sums are left to `each`.
 WallStats TrackRun(const TrackSettings& settings,
@@ -143,7 +146,7 @@ WallStats TrackRun(const TrackSettings& settings,
                                             WallStats* stats)>& each) {
   SimulationOptions options;
   options.scene = settings.scene;
-  options.seed = 404;
+  options.seed = settings.seed;
   options.frames = settings.frames;
   options.quiet = true;
   const std::string dir =
@@ -191,11 +194,8 @@ WallStats TrackRun(const TrackSettings& settings,
     Rigid3d camera = BaseFromCamera<double>(
         run.config.chain, scan.joints.data(), scan.ground, mount, ground_bias);
     if (settings.true_cameras) {
-      const SE2d& base = truth.world_from_base[frame];
-      const Rigid3d world_from_base(
-          AxisAngleRotation(Eigen::Vector3d(0, 0, 1), base.theta),
-          Eigen::Vector3d(base.x, base.y, 0));
-      camera = world_from_base.inverse() * truth.world_from_camera[frame];
+      camera = Lift(truth.world_from_base[frame]).inverse() *
+               truth.world_from_camera[frame];
     }
     if (frame > 0) {
       ++stats.pairs;
@@ -289,7 +289,7 @@ TEST(WallFeatureTracker, PlacesItsFeaturesOnTheWallTheyAreOn) {
   settings.true_cameras = true;
   SimulationOptions options;
   options.scene = settings.scene;
-  options.seed = 404;
+  options.seed = settings.seed;
   const Scene scene = RunScene(options);
   int elsewhere = 0;
   const WallStats stats = TrackRun(
@@ -301,11 +301,8 @@ TEST(WallFeatureTracker, PlacesItsFeaturesOnTheWallTheyAreOn) {
         const Rigid3d& camera = truth.world_from_camera[a];
         const RayHit hit =
             scene.world.RayCast(camera.translation, camera.rotation * c.ray_a);
-        const SE2d& base = truth.world_from_base[a];
-        const Rigid3d world_from_base(
-            AxisAngleRotation(Eigen::Vector3d(0, 0, 1), base.theta),
-            Eigen::Vector3d(base.x, base.y, 0));
-        const Eigen::Vector3d placed = world_from_base * c.point_a;
+        const Eigen::Vector3d placed =
+            Lift(truth.world_from_base[a]) * c.point_a;
         if (!hit.hit() || (hit.point_in_world - placed).norm() > 0.02) {
           ++elsewhere;
         }
