@@ -100,12 +100,6 @@ double TrueMotion::WalkingAt(int64_t t_ns) const {
   return std::max(0.0, 1.0 - (t_ns - route_done_ns) * 1e-9 / 0.5);
 }
 
-Rigid3d Lift(const SE2d& pose) {
-  return Rigid3d(
-      AxisAngleRotation<double>(Eigen::Vector3d::UnitZ(), pose.theta),
-      Eigen::Vector3d(pose.x, pose.y, 0));
-}
-
 namespace {
 
 // The route as one polyline with arc lengths; closed routes are unrolled

@@ -114,7 +114,4 @@ TrueMotion SimulateMotion(const Scene& scene,
                           int64_t start_ns,
                           int64_t duration_ns);
 
-// Lifts a 2D pose to 3D (rotation about z).
-Rigid3d Lift(const SE2d& pose);
-
 }  // namespace stripeslam

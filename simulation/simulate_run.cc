@@ -1,5 +1,6 @@
 #include "simulation/simulate_run.h"
 
+#include "frontend/geometry/lift.h"
 #include "frontend/io/atomic_file.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"

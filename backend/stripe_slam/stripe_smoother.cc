@@ -8,6 +8,7 @@
 #include "backend/stripe_slam/point_associations.h"
 #include "backend/stripe_slam/step_alignment.h"
 #include "backend/stripe_slam/stripe_residuals.h"
+#include "frontend/geometry/lift.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/input_error.h"
 #include "frontend/io/recorded_run.h"
@@ -322,6 +323,13 @@ class StripeSmoother {
                              options_.table_file);
     }
     const int pan_index = run_.config.chain.JointIndex("head_pan");
+    // Wall features between keyframes alone track only the keyframes'
+    // anchor frames: the other frames' images go as soon as their keyframe
+    // is complete, so memory does not grow with the run.
+    const bool anchors_only = options_.floor_features <= 0 &&
+                              options_.wall_features > 0 &&
+                              options_.wall_feature_pairs == "keyframes";
+    size_t open_keyframe = 0;  // first frame of the keyframe being filled
     Progress progress("front end", run_.frames.size());
     StripeDetections detections;
     for (size_t i = 0; i < run_.frames.size(); ++i) {
@@ -373,9 +381,16 @@ class StripeSmoother {
         ++detected_points_;
       }
       frame.run_frame = static_cast<int>(i);
+      if (anchors_only && open_keyframe < frames_.size() &&
+          StartsNewGroup(frames_[open_keyframe].timestamp_ns,
+                         frame.timestamp_ns,
+                         options_.keyframe_seconds)) {
+        ReleaseAllButAnchor(open_keyframe, frames_.size());
+        open_keyframe = frames_.size();
+      }
       if (options_.floor_features > 0 || options_.wall_features > 0) {
         // Kept until the floor search has placed the stripe
-        // (TrackTexture).
+        // (TrackTexture); in anchors_only mode, the anchors' alone.
         frame.tracking_channel =
             TrackingChannel(*image, detector_options.color.bgr_channel);
       }
@@ -476,11 +491,9 @@ class StripeSmoother {
   // The motion model's step from frame a to frame b, as the trackers'
   // guess.
   Rigid3d ModelStep(int a, int b) const {
-    const SE2d step =
+    return Lift(
         motion_->MotionBetween(frames_[a].timestamp_ns, frames_[b].timestamp_ns)
-            .mean;
-    return Rigid3d(AxisAngleRotation(Eigen::Vector3d(0, 0, 1), step.theta),
-                   Eigen::Vector3d(step.x, step.y, 0));
+            .mean);
   }
 
   // Frame f's stripe points at the current calibration, with the pixel
@@ -685,21 +698,45 @@ class StripeSmoother {
     }
   }
 
+  // A frame at `timestamp_ns` opens a new stretch of `seconds` (every
+  // frame its own when 0) after the one that began at `first_ns`.
+  static bool StartsNewGroup(int64_t first_ns,
+                             int64_t timestamp_ns,
+                             double seconds) {
+    const int64_t span_ns = static_cast<int64_t>(seconds * 1e9);
+    return timestamp_ns - first_ns >= std::max<int64_t>(span_ns, 1);
+  }
+
+  // The middle frame of the group [begin, end) of frames_.
+  static int AnchorOf(size_t begin, size_t end) {
+    return static_cast<int>(begin + (end - begin) / 2);
+  }
+
+  // The tracking images of frames [begin, end), one keyframe, but its
+  // anchor's (ExtractObservations).
+  void ReleaseAllButAnchor(size_t begin, size_t end) {
+    const int anchor = AnchorOf(begin, end);
+    for (size_t f = begin; f < end; ++f) {
+      if (static_cast<int>(f) != anchor) frames_[f].tracking_channel.release();
+    }
+  }
+
   // Frames in stretches of `seconds` (every frame alone when 0).
   std::vector<FrameGroup> GroupFrames(double seconds) const {
-    const int64_t span_ns = static_cast<int64_t>(seconds * 1e9);
     std::vector<FrameGroup> groups;
     for (size_t i = 0; i < frames_.size(); ++i) {
       if (groups.empty() ||
-          frames_[i].timestamp_ns -
-                  frames_[groups.back().frames.front()].timestamp_ns >=
-              std::max<int64_t>(span_ns, 1)) {
+          StartsNewGroup(frames_[groups.back().frames.front()].timestamp_ns,
+                         frames_[i].timestamp_ns,
+                         seconds)) {
         groups.emplace_back();
       }
       groups.back().frames.push_back(static_cast<int>(i));
     }
     for (FrameGroup& group : groups) {
-      group.anchor_frame = group.frames[group.frames.size() / 2];
+      // Frames of a group are consecutive indices.
+      group.anchor_frame =
+          AnchorOf(group.frames.front(), group.frames.back() + 1);
     }
     return groups;
   }

@@ -1,5 +1,5 @@
 stripeslam_add_test(NAME geometry_test
-  SRCS geometry/se2_test.cc geometry/kinematic_chain_test.cc
+  SRCS geometry/se2_test.cc geometry/lift_test.cc geometry/kinematic_chain_test.cc
        geometry/pinhole_camera_test.cc geometry/laser_plane_test.cc
   LINK_LIBS stripeslam_frontend)
 stripeslam_add_test(NAME util_test

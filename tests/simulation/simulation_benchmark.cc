@@ -1,6 +1,7 @@
 // Simulator speed. Target (issue 3): a 1,000-frame 208x160 run renders in
 // <= 60 s on one core, i.e. <= 60 ms per frame including blur sub-frames,
 // logs and image encoding.
+#include "frontend/geometry/lift.h"
 #include "simulation/renderer.h"
 #include "simulation/robot_model.h"
 #include "simulation/scene.h"

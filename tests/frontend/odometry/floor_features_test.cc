@@ -3,6 +3,7 @@
 // and from frame b must be the same point on the floor.
 #include "frontend/odometry/floor_features.h"
 
+#include "frontend/geometry/lift.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/recorded_run.h"
 #include "frontend/range/range_model.h"
@@ -57,9 +58,8 @@ PairStats TrackRun(const std::string& scene,
   const CalibrationFile calibration = ReadCalibrationFile(TruthFilePath(dir));
   const auto model = MakeRangeModel(
       "triangulation", run, &calibration.values, RangeModelOptions());
-  const Rigid3d guess_offset(
-      AxisAngleRotation(Eigen::Vector3d(0, 0, 1), guess_error.z()),
-      Eigen::Vector3d(guess_error.x(), guess_error.y(), 0));
+  const Rigid3d guess_offset =
+      Lift(SE2d(guess_error.x(), guess_error.y(), guess_error.z()));
 
   PairStats stats;
   cv::Mat previous;

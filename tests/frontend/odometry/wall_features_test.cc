@@ -5,6 +5,7 @@
 // readings (joints0, ground0) at the true calibration, noise and all.
 #include "frontend/odometry/wall_features.h"
 
+#include "frontend/geometry/lift.h"
 #include "frontend/io/calibration_file.h"
 #include "frontend/io/recorded_run.h"
 #include "frontend/io/time_series_smoothing.h"
@@ -203,9 +204,8 @@ WallStats TrackRun(const TrackSettings& settings,
       const SE2d& base_b = truth.world_from_base[frame];
       const SE2d step = base_a.inverse() * base_b;
       const Eigen::Vector3d& error = settings.guess_error;
-      const Rigid3d guess(
-          AxisAngleRotation(Eigen::Vector3d(0, 0, 1), step.theta + error.z()),
-          Eigen::Vector3d(step.x + error.x(), step.y + error.y(), 0));
+      const Rigid3d guess = Lift(
+          SE2d(step.x + error.x(), step.y + error.y(), step.theta + error.z()));
       const std::vector<WallCorrespondence> found =
           tracker.Track(previous,
                         channel,
